@@ -1,0 +1,1230 @@
+//! The `Real` trait: the scalar every reference function and the naga interpreter are generic over.
+//!
+//! Four implementations:
+//! - `f64` and `f32`: plain point evaluation.
+//! - [`Interval`]: a tight f64 interval. Each operation is exact real arithmetic on the interval,
+//!   rounded outward by f64 ULPs, so the result always contains the exact mathematical value.
+//!   A WGSL f32 literal stands for the real number it was rounded from: its interval is the f32
+//!   rounding cell around it (half an f32 ULP either side).
+//! - [`Envelope`]: every value a conforming f32 implementation may return for the operation, by the
+//!   accuracy table of the WGSL specification, section "Floating Point Accuracy". Inputs and
+//!   literals are exact f32 values; each operation's exact result interval is rounded outward to
+//!   the f32 grid and widened by the operation's stated error.
+//!
+//! Fused multiply-add: naga's SPIR-V backend never decorates NoContraction, so a Vulkan driver may
+//! fuse `a * b + c`. Every envelope of a product contains the exact product as well as its rounding,
+//! so the envelope of the sum covers the fused and the unfused evaluation alike.
+//!
+//! An interval is *indeterminate* when WGSL gives no bound for the operation (a division by a value
+//! that may be 0, log of a value that may be ≤ 0, pow of a base that may be ≤ 0, acos outside
+//! [-1, 1], an overflow, a NaN input). It is then `[-∞, +∞]`.
+
+use std::fmt::Debug;
+use std::ops::{Add, Div, Mul, Neg, Sub};
+
+/// A comparison's truth over an interval: definitely true, definitely false, or either.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Tri {
+    False,
+    True,
+    Both,
+}
+
+impl Tri {
+    pub fn from_bool(b: bool) -> Tri {
+        if b {
+            Tri::True
+        } else {
+            Tri::False
+        }
+    }
+    pub fn not(self) -> Tri {
+        match self {
+            Tri::False => Tri::True,
+            Tri::True => Tri::False,
+            Tri::Both => Tri::Both,
+        }
+    }
+    pub fn and(self, o: Tri) -> Tri {
+        match (self, o) {
+            (Tri::False, _) | (_, Tri::False) => Tri::False,
+            (Tri::True, Tri::True) => Tri::True,
+            _ => Tri::Both,
+        }
+    }
+    pub fn or(self, o: Tri) -> Tri {
+        self.not().and(o.not()).not()
+    }
+    pub fn xor(self, o: Tri) -> Tri {
+        match (self, o) {
+            (Tri::Both, _) | (_, Tri::Both) => Tri::Both,
+            (a, b) => Tri::from_bool(a != b),
+        }
+    }
+    /// Whether the comparison may be true.
+    pub fn may(self) -> bool {
+        self != Tri::False
+    }
+}
+
+/// The scalar of the reference and of the interpreter.
+pub trait Real:
+    Copy
+    + Debug
+    + Send
+    + Sync
+    + 'static
+    + Add<Output = Self>
+    + Sub<Output = Self>
+    + Mul<Output = Self>
+    + Div<Output = Self>
+    + Neg<Output = Self>
+{
+    const NAME: &'static str;
+    /// An exact f32 argument.
+    fn from_f32(x: f32) -> Self;
+    /// A real constant of the reference, known to f64 precision (π, 0.16, ...).
+    fn c(x: f64) -> Self;
+    /// A WGSL f32 literal.
+    fn wgsl_literal(x: f32) -> Self;
+    /// A value with no bound (NaN for points, [−∞, ∞] for intervals).
+    fn nan() -> Self;
+
+    fn sqrt(self) -> Self;
+    fn inverse_sqrt(self) -> Self;
+    fn exp(self) -> Self;
+    fn exp2(self) -> Self;
+    fn ln(self) -> Self;
+    fn log2(self) -> Self;
+    fn pow(self, y: Self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn tan(self) -> Self {
+        self.sin() / self.cos()
+    }
+    fn acos(self) -> Self;
+    fn asin(self) -> Self;
+    fn atan(self) -> Self;
+    fn atan2(self, x: Self) -> Self;
+    fn abs(self) -> Self;
+    fn min(self, o: Self) -> Self;
+    fn max(self, o: Self) -> Self;
+    fn floor(self) -> Self;
+    fn ceil(self) -> Self;
+    fn round(self) -> Self;
+    fn trunc(self) -> Self;
+    /// A sum of products, with the dot product's accuracy (WGSL: inherited from the sum of x[i]*y[i]).
+    fn dot(x: &[Self], y: &[Self]) -> Self {
+        let mut s = x[0] * y[0];
+        for i in 1..x.len() {
+            s = s + x[i] * y[i];
+        }
+        s
+    }
+
+    /// The value of a chain of additions whose order an implementation may change (WGSL
+    /// §"Reassociation and Fusion"), terms negated where `negate` says: `None` when this scalar
+    /// does not model reassociation (its source-order value stands).
+    fn reassociated_sum(_terms: &[Self], _negate: &[bool]) -> Option<Self> {
+        None
+    }
+    /// The same for a chain of multiplications and divisions (`inverse` marks divisors).
+    fn reassociated_product(_factors: &[Self], _inverse: &[bool]) -> Option<Self> {
+        None
+    }
+
+    fn lt(self, o: Self) -> Tri;
+    fn le(self, o: Self) -> Tri;
+    fn eq(self, o: Self) -> Tri;
+    fn gt(self, o: Self) -> Tri {
+        o.lt(self)
+    }
+    fn ge(self, o: Self) -> Tri {
+        o.le(self)
+    }
+    fn ne(self, o: Self) -> Tri {
+        self.eq(o).not()
+    }
+    /// The smallest value of this type that contains both.
+    fn hull(self, o: Self) -> Self;
+    /// `a` where the condition holds, `b` where not, their hull where it may go either way.
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        match c {
+            Tri::True => a,
+            Tri::False => b,
+            Tri::Both => a.hull(b),
+        }
+    }
+
+    fn lo(self) -> f64;
+    fn hi(self) -> f64;
+    fn mid(self) -> f64 {
+        0.5 * (self.lo() + self.hi())
+    }
+    /// No bound: a NaN, an overflow, or an operation WGSL leaves unbounded.
+    fn indeterminate(self) -> bool {
+        let (l, h) = (self.lo(), self.hi());
+        !(l.is_finite() && h.is_finite())
+    }
+
+    // Derived operations, written once for every scalar.
+    fn zero() -> Self {
+        Self::c(0.0)
+    }
+    fn one() -> Self {
+        Self::c(1.0)
+    }
+    fn clamp(self, lo: Self, hi: Self) -> Self {
+        self.max(lo).min(hi)
+    }
+    fn saturate(self) -> Self {
+        self.clamp(Self::zero(), Self::one())
+    }
+    fn sqr(self) -> Self {
+        self * self
+    }
+    /// x⁵ by multiplications: x·x·x·x·x has none of pow(0, 5)'s trouble.
+    fn pow5(self) -> Self {
+        let x2 = self * self;
+        x2 * x2 * self
+    }
+    /// WGSL's mix: inherited from x·(1 − a) + y·a.
+    fn mix(self, y: Self, a: Self) -> Self {
+        self * (Self::one() - a) + y * a
+    }
+}
+
+// ---------------------------------------------------------------- points
+
+macro_rules! point_real {
+    ($t:ty, $name:expr) => {
+        impl Real for $t {
+            const NAME: &'static str = $name;
+            fn from_f32(x: f32) -> Self {
+                x as $t
+            }
+            fn c(x: f64) -> Self {
+                x as $t
+            }
+            fn wgsl_literal(x: f32) -> Self {
+                x as $t
+            }
+            fn nan() -> Self {
+                <$t>::NAN
+            }
+            fn sqrt(self) -> Self {
+                <$t>::sqrt(self)
+            }
+            fn inverse_sqrt(self) -> Self {
+                1.0 / <$t>::sqrt(self)
+            }
+            fn exp(self) -> Self {
+                <$t>::exp(self)
+            }
+            fn exp2(self) -> Self {
+                <$t>::exp2(self)
+            }
+            fn ln(self) -> Self {
+                <$t>::ln(self)
+            }
+            fn log2(self) -> Self {
+                <$t>::log2(self)
+            }
+            fn pow(self, y: Self) -> Self {
+                <$t>::powf(self, y)
+            }
+            fn sin(self) -> Self {
+                <$t>::sin(self)
+            }
+            fn cos(self) -> Self {
+                <$t>::cos(self)
+            }
+            fn tan(self) -> Self {
+                <$t>::tan(self)
+            }
+            fn acos(self) -> Self {
+                <$t>::acos(self)
+            }
+            fn asin(self) -> Self {
+                <$t>::asin(self)
+            }
+            fn atan(self) -> Self {
+                <$t>::atan(self)
+            }
+            fn atan2(self, x: Self) -> Self {
+                <$t>::atan2(self, x)
+            }
+            fn abs(self) -> Self {
+                <$t>::abs(self)
+            }
+            fn min(self, o: Self) -> Self {
+                <$t>::min(self, o)
+            }
+            fn max(self, o: Self) -> Self {
+                <$t>::max(self, o)
+            }
+            fn floor(self) -> Self {
+                <$t>::floor(self)
+            }
+            fn ceil(self) -> Self {
+                <$t>::ceil(self)
+            }
+            fn round(self) -> Self {
+                <$t>::round_ties_even(self)
+            }
+            fn trunc(self) -> Self {
+                <$t>::trunc(self)
+            }
+            fn lt(self, o: Self) -> Tri {
+                Tri::from_bool(self < o)
+            }
+            fn le(self, o: Self) -> Tri {
+                Tri::from_bool(self <= o)
+            }
+            fn eq(self, o: Self) -> Tri {
+                Tri::from_bool(self == o)
+            }
+            fn hull(self, o: Self) -> Self {
+                // A point cannot hold two values; the midpoint is the honest single answer.
+                0.5 * (self + o)
+            }
+            fn lo(self) -> f64 {
+                self as f64
+            }
+            fn hi(self) -> f64 {
+                self as f64
+            }
+        }
+    };
+}
+point_real!(f64, "f64");
+point_real!(f32, "f32");
+
+// ---------------------------------------------------------------- interval helpers
+
+const INF: f64 = f64::INFINITY;
+
+fn next_up(x: f64) -> f64 {
+    x.next_up()
+}
+fn next_down(x: f64) -> f64 {
+    x.next_down()
+}
+
+/// Exact-real interval operations on (lo, hi), computed in f64 and rounded outward by one f64 ULP,
+/// so the returned interval contains the exact result. Returns an indeterminate interval where
+/// the operation is undefined somewhere on the input.
+mod iv {
+    use super::*;
+
+    pub type I = (f64, f64);
+    pub const INDET: I = (-INF, INF);
+
+    /// Outward by one f64 ULP. A zero result stays zero: IEEE 754 +, −, × and ÷ return 0 only
+    /// when the exact result is 0 (no underflow reaches it from f32-range operands).
+    pub fn out(lo: f64, hi: f64) -> I {
+        if lo.is_nan() || hi.is_nan() {
+            return INDET;
+        }
+        (
+            if lo == 0.0 { 0.0 } else { next_down(lo) },
+            if hi == 0.0 { 0.0 } else { next_up(hi) },
+        )
+    }
+    /// Outward by k f64 ULPs: for libm functions, whose error glibc documents below 1 ULP for
+    /// exp, exp2, log, log2, pow, sin, cos, atan, acos, asin and atan2 (we allow 4).
+    pub fn out_k(lo: f64, hi: f64) -> I {
+        let (mut l, mut h) = (lo, hi);
+        for _ in 0..4 {
+            if l != 0.0 {
+                l = next_down(l);
+            }
+            if h != 0.0 {
+                h = next_up(h);
+            }
+        }
+        if l.is_nan() || h.is_nan() {
+            INDET
+        } else {
+            (l, h)
+        }
+    }
+    pub fn indet(a: I) -> bool {
+        !(a.0.is_finite() && a.1.is_finite())
+    }
+    pub fn add(a: I, b: I) -> I {
+        out(a.0 + b.0, a.1 + b.1)
+    }
+    pub fn sub(a: I, b: I) -> I {
+        out(a.0 - b.1, a.1 - b.0)
+    }
+    pub fn mul(a: I, b: I) -> I {
+        let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
+        let lo = p.iter().cloned().fold(INF, f64::min);
+        let hi = p.iter().cloned().fold(-INF, f64::max);
+        out(lo, hi)
+    }
+    /// Division; indeterminate when the divisor may be 0.
+    pub fn div(a: I, b: I) -> I {
+        if b.0 <= 0.0 && b.1 >= 0.0 {
+            return INDET;
+        }
+        let p = [a.0 / b.0, a.0 / b.1, a.1 / b.0, a.1 / b.1];
+        let lo = p.iter().cloned().fold(INF, f64::min);
+        let hi = p.iter().cloned().fold(-INF, f64::max);
+        out(lo, hi)
+    }
+    pub fn neg(a: I) -> I {
+        (-a.1, -a.0)
+    }
+    pub fn abs(a: I) -> I {
+        if a.0 >= 0.0 {
+            a
+        } else if a.1 <= 0.0 {
+            neg(a)
+        } else {
+            (0.0, (-a.0).max(a.1))
+        }
+    }
+    pub fn min(a: I, b: I) -> I {
+        (a.0.min(b.0), a.1.min(b.1))
+    }
+    pub fn max(a: I, b: I) -> I {
+        (a.0.max(b.0), a.1.max(b.1))
+    }
+    pub fn hull(a: I, b: I) -> I {
+        (a.0.min(b.0), a.1.max(b.1))
+    }
+    /// A monotone increasing function.
+    pub fn inc(a: I, f: impl Fn(f64) -> f64) -> I {
+        out_k(f(a.0), f(a.1))
+    }
+    /// A monotone decreasing function.
+    pub fn dec(a: I, f: impl Fn(f64) -> f64) -> I {
+        out_k(f(a.1), f(a.0))
+    }
+    /// sqrt; indeterminate when the argument may be negative.
+    pub fn sqrt(a: I) -> I {
+        if a.0 < 0.0 {
+            return INDET;
+        }
+        let (l, h) = out(a.0.sqrt(), a.1.sqrt());
+        (l.max(0.0), h)
+    }
+    /// sin or cos over an interval: the endpoint values, widened to ±1 where an extremum lies inside.
+    /// `phase` is 0 for cos, π/2 for sin (sin x = cos(x − π/2)).
+    pub fn cos_shift(a: I, phase: f64) -> I {
+        if indet(a) {
+            return INDET;
+        }
+        let (l, h) = (a.0 - phase, a.1 - phase);
+        if h - l >= 2.0 * std::f64::consts::PI {
+            return (-1.0, 1.0);
+        }
+        let f = |x: f64| x.cos();
+        let (fl, fh) = (f(l), f(h));
+        let (mut lo, mut hi) = (fl.min(fh), fl.max(fh));
+        let tau = 2.0 * std::f64::consts::PI;
+        // maxima of cos at 2kπ, minima at (2k+1)π
+        let k0 = (l / tau).ceil();
+        if k0 * tau <= h {
+            hi = 1.0;
+        }
+        let k1 = ((l - std::f64::consts::PI) / tau).ceil();
+        if k1 * tau + std::f64::consts::PI <= h {
+            lo = -1.0;
+        }
+        let (lo, hi) = out_k(lo, hi);
+        (lo.max(-1.0), hi.min(1.0))
+    }
+    /// pow on x > 0: monotone in each argument, so its extremes lie at the corners.
+    pub fn pow(x: I, y: I) -> I {
+        if x.0 < 0.0 || indet(x) || indet(y) {
+            return INDET;
+        }
+        let p = [x.0.powf(y.0), x.0.powf(y.1), x.1.powf(y.0), x.1.powf(y.1)];
+        if p.iter().any(|v| v.is_nan()) {
+            return INDET;
+        }
+        let lo = p.iter().cloned().fold(INF, f64::min);
+        let hi = p.iter().cloned().fold(-INF, f64::max);
+        let (l, h) = out_k(lo, hi);
+        (l.max(0.0), h)
+    }
+    /// atan2 over a box: extremes at the corners unless the box meets the origin (undefined) or
+    /// the negative x axis (the branch cut, where the result jumps from −π to π).
+    pub fn atan2(y: I, x: I) -> I {
+        if indet(x) || indet(y) {
+            return INDET;
+        }
+        if y.0 <= 0.0 && y.1 >= 0.0 && x.0 <= 0.0 {
+            if x.1 >= 0.0 {
+                return INDET;
+            }
+            return out_k(-std::f64::consts::PI, std::f64::consts::PI);
+        }
+        let c = [
+            y.0.atan2(x.0),
+            y.0.atan2(x.1),
+            y.1.atan2(x.0),
+            y.1.atan2(x.1),
+        ];
+        let lo = c.iter().cloned().fold(INF, f64::min);
+        let hi = c.iter().cloned().fold(-INF, f64::max);
+        out_k(lo, hi)
+    }
+    pub fn lt(a: I, b: I) -> Tri {
+        if a.1 < b.0 {
+            Tri::True
+        } else if a.0 >= b.1 {
+            Tri::False
+        } else {
+            Tri::Both
+        }
+    }
+    pub fn le(a: I, b: I) -> Tri {
+        if a.1 <= b.0 {
+            Tri::True
+        } else if a.0 > b.1 {
+            Tri::False
+        } else {
+            Tri::Both
+        }
+    }
+    pub fn eq(a: I, b: I) -> Tri {
+        if a.0 == a.1 && b.0 == b.1 && a.0 == b.0 {
+            Tri::True
+        } else if a.1 < b.0 || b.1 < a.0 {
+            Tri::False
+        } else {
+            Tri::Both
+        }
+    }
+    pub fn floor_like(a: I, f: impl Fn(f64) -> f64) -> I {
+        (f(a.0), f(a.1))
+    }
+}
+
+// ---------------------------------------------------------------- the f32 grid
+
+/// The f32 ULP at magnitude |x| as WGSL's accuracy rules use it: the spacing of f32 values in the
+/// binade of x (the larger spacing at a power of two, which is the conservative choice), and the
+/// smallest normal spacing below 2⁻¹²⁶.
+pub fn ulp_f32(x: f64) -> f64 {
+    let a = x.abs();
+    if a < f32::MIN_POSITIVE as f64 {
+        return (f32::MIN_POSITIVE as f64) * f32::EPSILON as f64;
+    }
+    if !a.is_finite() {
+        return INF;
+    }
+    let e = a.log2().floor();
+    // guard against log2 rounding at binade edges
+    let mut p = 2f64.powf(e);
+    if p > a {
+        p *= 0.5;
+    } else if p * 2.0 <= a {
+        p *= 2.0;
+    }
+    p * f32::EPSILON as f64
+}
+
+/// The largest f32 ≤ x.
+fn f32_down(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    let f = x as f32;
+    let f = if (f as f64) > x { f.next_down() } else { f };
+    f as f64
+}
+/// The smallest f32 ≥ x.
+fn f32_up(x: f64) -> f64 {
+    if x.is_nan() {
+        return f64::NAN;
+    }
+    let f = x as f32;
+    let f = if (f as f64) < x { f.next_up() } else { f };
+    f as f64
+}
+
+// ---------------------------------------------------------------- Interval
+
+/// A tight f64 interval: what an expression means mathematically.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Interval {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+impl Interval {
+    pub fn new(lo: f64, hi: f64) -> Self {
+        Interval { lo, hi }
+    }
+    fn of(i: iv::I) -> Self {
+        Interval { lo: i.0, hi: i.1 }
+    }
+    fn i(self) -> iv::I {
+        (self.lo, self.hi)
+    }
+}
+
+// ---------------------------------------------------------------- Envelope
+
+/// Every value a conforming WGSL f32 implementation may return.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Envelope {
+    pub lo: f64,
+    pub hi: f64,
+}
+
+/// WGSL's stated accuracy of one operation, applied to its exact result interval.
+#[derive(Clone, Copy)]
+enum Acc {
+    /// Correctly rounded.
+    Exact,
+    /// Within k ULP of the exact result.
+    Ulp(f64),
+    /// Within an absolute error.
+    Abs(f64),
+}
+
+impl Envelope {
+    pub fn new(lo: f64, hi: f64) -> Self {
+        Envelope { lo, hi }
+    }
+    fn i(self) -> iv::I {
+        (self.lo, self.hi)
+    }
+    pub const INDETERMINATE: Envelope = Envelope { lo: -INF, hi: INF };
+
+    /// Round an exact result interval to the f32 results WGSL allows.
+    fn round(i: iv::I, acc: Acc) -> Self {
+        if iv::indet(i) {
+            return Self::INDETERMINATE;
+        }
+        let (mut lo, mut hi) = i;
+        match acc {
+            Acc::Exact => {}
+            Acc::Ulp(k) => {
+                lo -= k * ulp_f32(lo);
+                hi += k * ulp_f32(hi);
+            }
+            Acc::Abs(e) => {
+                lo -= e;
+                hi += e;
+            }
+        }
+        let (mut lo, mut hi) = (f32_down(lo), f32_up(hi));
+        // Overflow: WGSL lets an implementation assume none happens, so the result is unbounded.
+        if lo < -(f32::MAX as f64) || hi > f32::MAX as f64 {
+            return Self::INDETERMINATE;
+        }
+        // Subnormal results may be flushed to zero.
+        let tiny = f32::MIN_POSITIVE as f64;
+        if lo > 0.0 && lo < tiny {
+            lo = 0.0;
+        }
+        if hi < 0.0 && hi > -tiny {
+            hi = 0.0;
+        }
+        Envelope { lo, hi }
+    }
+    /// Subnormal inputs may be flushed to zero too.
+    fn ftz(self) -> iv::I {
+        let tiny = f32::MIN_POSITIVE as f64;
+        let (mut lo, mut hi) = (self.lo, self.hi);
+        if lo > -tiny && lo < tiny {
+            lo = lo.min(0.0);
+        }
+        if hi > -tiny && hi < tiny {
+            hi = hi.max(0.0);
+        }
+        (lo, hi)
+    }
+    fn max_abs(self) -> f64 {
+        self.lo.abs().max(self.hi.abs())
+    }
+}
+
+// ---------------------------------------------------------------- operators
+
+macro_rules! interval_ops {
+    ($t:ident, $bin:ident) => {
+        impl Add for $t {
+            type Output = $t;
+            fn add(self, o: $t) -> $t {
+                $bin(self, o, iv::add)
+            }
+        }
+        impl Sub for $t {
+            type Output = $t;
+            fn sub(self, o: $t) -> $t {
+                $bin(self, o, iv::sub)
+            }
+        }
+        impl Mul for $t {
+            type Output = $t;
+            fn mul(self, o: $t) -> $t {
+                $bin(self, o, iv::mul)
+            }
+        }
+        impl Neg for $t {
+            type Output = $t;
+            fn neg(self) -> $t {
+                let (lo, hi) = iv::neg((self.lo, self.hi));
+                $t { lo, hi }
+            }
+        }
+    };
+}
+
+fn tight_bin(a: Interval, b: Interval, f: fn(iv::I, iv::I) -> iv::I) -> Interval {
+    if iv::indet(a.i()) || iv::indet(b.i()) {
+        return Interval::of(iv::INDET);
+    }
+    Interval::of(f(a.i(), b.i()))
+}
+fn env_bin(a: Envelope, b: Envelope, f: fn(iv::I, iv::I) -> iv::I) -> Envelope {
+    if iv::indet(a.i()) || iv::indet(b.i()) {
+        return Envelope::INDETERMINATE;
+    }
+    Envelope::round(f(a.ftz(), b.ftz()), Acc::Exact)
+}
+
+/// Exact f64 bounds of +, − and × on f32 values, for the envelope: a product of two f32 values is
+/// exact in f64 (24 + 24 significand bits < 53), and a sum is exact after Knuth's TwoSum
+/// correction, so a result on the f32 grid is not pushed one f32 ULP out for nothing.
+mod exact {
+    use super::iv::I;
+
+    /// The largest f64 ≤ a + b and the smallest ≥ it.
+    fn sum(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        if !s.is_finite() {
+            return (s, s);
+        }
+        let bb = s - a;
+        let err = (a - (s - bb)) + (b - bb);
+        if err < 0.0 {
+            (s.next_down(), s)
+        } else if err > 0.0 {
+            (s, s.next_up())
+        } else {
+            (s, s)
+        }
+    }
+    pub fn add(a: I, b: I) -> I {
+        (sum(a.0, b.0).0, sum(a.1, b.1).1)
+    }
+    pub fn sub(a: I, b: I) -> I {
+        (sum(a.0, -b.1).0, sum(a.1, -b.0).1)
+    }
+    pub fn mul(a: I, b: I) -> I {
+        let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
+        let lo = p.iter().cloned().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        (lo, hi)
+    }
+}
+
+interval_ops!(Interval, tight_bin);
+
+impl Add for Envelope {
+    type Output = Envelope;
+    fn add(self, o: Envelope) -> Envelope {
+        env_bin(self, o, exact::add)
+    }
+}
+impl Sub for Envelope {
+    type Output = Envelope;
+    fn sub(self, o: Envelope) -> Envelope {
+        env_bin(self, o, exact::sub)
+    }
+}
+impl Mul for Envelope {
+    type Output = Envelope;
+    fn mul(self, o: Envelope) -> Envelope {
+        env_bin(self, o, exact::mul)
+    }
+}
+impl Neg for Envelope {
+    type Output = Envelope;
+    fn neg(self) -> Envelope {
+        Envelope::new(-self.hi, -self.lo)
+    }
+}
+
+impl Div for Interval {
+    type Output = Interval;
+    fn div(self, o: Interval) -> Interval {
+        tight_bin(self, o, iv::div)
+    }
+}
+impl Div for Envelope {
+    type Output = Envelope;
+    /// 2.5 ULP for |y| in [2⁻¹²⁶, 2¹²⁶]; no bound outside.
+    fn div(self, o: Envelope) -> Envelope {
+        if iv::indet(self.i()) || iv::indet(o.i()) {
+            return Envelope::INDETERMINATE;
+        }
+        let (bl, bh) = o.ftz();
+        let (small, big) = (2f64.powi(-126), 2f64.powi(126));
+        let mag_lo = if bl <= 0.0 && bh >= 0.0 {
+            0.0
+        } else {
+            bl.abs().min(bh.abs())
+        };
+        if mag_lo < small || o.max_abs() > big {
+            return Envelope::INDETERMINATE;
+        }
+        Envelope::round(iv::div(self.ftz(), (bl, bh)), Acc::Ulp(2.5))
+    }
+}
+
+// ---------------------------------------------------------------- Real for Interval
+
+impl Real for Interval {
+    const NAME: &'static str = "interval";
+    fn from_f32(x: f32) -> Self {
+        Interval::new(x as f64, x as f64)
+    }
+    fn c(x: f64) -> Self {
+        Interval::of(iv::out(x, x))
+    }
+    /// The f32 rounding cell of the literal: every real that rounds to it.
+    fn wgsl_literal(x: f32) -> Self {
+        let x = x as f64;
+        let h = 0.5 * ulp_f32(x);
+        Interval::new(x - h, x + h)
+    }
+    fn nan() -> Self {
+        Interval::of(iv::INDET)
+    }
+    fn sqrt(self) -> Self {
+        Interval::of(iv::sqrt(self.i()))
+    }
+    fn inverse_sqrt(self) -> Self {
+        if self.lo <= 0.0 {
+            return Interval::of(iv::INDET);
+        }
+        Interval::of(iv::dec(self.i(), |x| 1.0 / x.sqrt()))
+    }
+    fn exp(self) -> Self {
+        Interval::of(iv::inc(self.i(), f64::exp))
+    }
+    fn exp2(self) -> Self {
+        Interval::of(iv::inc(self.i(), f64::exp2))
+    }
+    fn ln(self) -> Self {
+        if self.lo <= 0.0 {
+            return Interval::of(iv::INDET);
+        }
+        Interval::of(iv::inc(self.i(), f64::ln))
+    }
+    fn log2(self) -> Self {
+        if self.lo <= 0.0 {
+            return Interval::of(iv::INDET);
+        }
+        Interval::of(iv::inc(self.i(), f64::log2))
+    }
+    fn pow(self, y: Self) -> Self {
+        Interval::of(iv::pow(self.i(), y.i()))
+    }
+    fn sin(self) -> Self {
+        Interval::of(iv::cos_shift(self.i(), std::f64::consts::FRAC_PI_2))
+    }
+    fn cos(self) -> Self {
+        Interval::of(iv::cos_shift(self.i(), 0.0))
+    }
+    fn acos(self) -> Self {
+        if self.lo < -1.0 || self.hi > 1.0 {
+            return Interval::of(iv::INDET);
+        }
+        Interval::of(iv::dec(self.i(), f64::acos))
+    }
+    fn asin(self) -> Self {
+        if self.lo < -1.0 || self.hi > 1.0 {
+            return Interval::of(iv::INDET);
+        }
+        Interval::of(iv::inc(self.i(), f64::asin))
+    }
+    fn atan(self) -> Self {
+        Interval::of(iv::inc(self.i(), f64::atan))
+    }
+    fn atan2(self, x: Self) -> Self {
+        Interval::of(iv::atan2(self.i(), x.i()))
+    }
+    fn abs(self) -> Self {
+        Interval::of(iv::abs(self.i()))
+    }
+    fn min(self, o: Self) -> Self {
+        Interval::of(iv::min(self.i(), o.i()))
+    }
+    fn max(self, o: Self) -> Self {
+        Interval::of(iv::max(self.i(), o.i()))
+    }
+    fn floor(self) -> Self {
+        Interval::of(iv::floor_like(self.i(), f64::floor))
+    }
+    fn ceil(self) -> Self {
+        Interval::of(iv::floor_like(self.i(), f64::ceil))
+    }
+    fn round(self) -> Self {
+        Interval::of(iv::floor_like(self.i(), f64::round_ties_even))
+    }
+    fn trunc(self) -> Self {
+        Interval::of(iv::floor_like(self.i(), f64::trunc))
+    }
+    fn lt(self, o: Self) -> Tri {
+        iv::lt(self.i(), o.i())
+    }
+    fn le(self, o: Self) -> Tri {
+        iv::le(self.i(), o.i())
+    }
+    fn eq(self, o: Self) -> Tri {
+        iv::eq(self.i(), o.i())
+    }
+    fn hull(self, o: Self) -> Self {
+        Interval::of(iv::hull(self.i(), o.i()))
+    }
+    fn lo(self) -> f64 {
+        self.lo
+    }
+    fn hi(self) -> f64 {
+        self.hi
+    }
+}
+
+// ---------------------------------------------------------------- Real for Envelope
+
+impl Envelope {
+    fn unary(self, acc: Acc, f: impl Fn(iv::I) -> iv::I) -> Self {
+        if iv::indet(self.i()) {
+            return Self::INDETERMINATE;
+        }
+        Self::round(f(self.ftz()), acc)
+    }
+    /// The larger of two envelopes' reaches: "the worse of" two accuracy rules.
+    fn worse(self, o: Self) -> Self {
+        Envelope::new(self.lo.min(o.lo), self.hi.max(o.hi))
+    }
+}
+
+impl Real for Envelope {
+    const NAME: &'static str = "envelope";
+    fn from_f32(x: f32) -> Self {
+        Envelope::new(x as f64, x as f64)
+    }
+    fn c(x: f64) -> Self {
+        Envelope::new(f32_down(x), f32_up(x))
+    }
+    fn wgsl_literal(x: f32) -> Self {
+        Envelope::new(x as f64, x as f64)
+    }
+    fn nan() -> Self {
+        Self::INDETERMINATE
+    }
+    /// Inherited from 1.0 / inverseSqrt(x). At x = 0 the inheritance has no bound
+    /// (inverseSqrt(0) = ∞); pbrcheck takes sqrt(0) = 0 there, as IEEE 754 and every known
+    /// Vulkan driver return, and keeps the lower end of the interval at 0.
+    fn sqrt(self) -> Self {
+        if iv::indet(self.i()) || self.lo < 0.0 {
+            return Self::INDETERMINATE;
+        }
+        let (l, h) = self.ftz();
+        if h == 0.0 {
+            return Envelope::new(0.0, 0.0);
+        }
+        let pos = Envelope::new(l.max(f32::MIN_POSITIVE as f64), h);
+        let r = Envelope::from_f32(1.0) / pos.inverse_sqrt();
+        if l == 0.0 {
+            Envelope::new(0.0, r.hi)
+        } else {
+            r
+        }
+    }
+    /// 2 ULP; no bound for x ≤ 0.
+    fn inverse_sqrt(self) -> Self {
+        let (l, _) = self.ftz();
+        if l <= 0.0 {
+            return Self::INDETERMINATE;
+        }
+        self.unary(Acc::Ulp(2.0), |i| iv::dec(i, |x| 1.0 / x.sqrt()))
+    }
+    /// 3 + 2·|x| ULP.
+    fn exp(self) -> Self {
+        let k = 3.0 + 2.0 * self.max_abs();
+        self.unary(Acc::Ulp(k), |i| iv::inc(i, f64::exp))
+    }
+    fn exp2(self) -> Self {
+        let k = 3.0 + 2.0 * self.max_abs();
+        self.unary(Acc::Ulp(k), |i| iv::inc(i, f64::exp2))
+    }
+    /// Absolute 2⁻²¹ for x in [0.5, 2]; 3 ULP outside; no bound for x ≤ 0.
+    fn ln(self) -> Self {
+        log_env(self, f64::ln)
+    }
+    fn log2(self) -> Self {
+        log_env(self, f64::log2)
+    }
+    /// Inherited from exp2(y · log2(x)).
+    fn pow(self, y: Self) -> Self {
+        (y * self.log2()).exp2()
+    }
+    /// Absolute 2⁻¹¹ inside [−π, π]; no bound outside.
+    fn sin(self) -> Self {
+        trig_env(self, std::f64::consts::FRAC_PI_2)
+    }
+    fn cos(self) -> Self {
+        trig_env(self, 0.0)
+    }
+    /// The worse of absolute 6.77e-5 and inherited from atan2(sqrt(1 − x·x), x).
+    fn acos(self) -> Self {
+        if iv::indet(self.i()) || self.lo < -1.0 || self.hi > 1.0 {
+            return Self::INDETERMINATE;
+        }
+        let one = Envelope::from_f32(1.0);
+        let inherited = (one - self * self).sqrt().atan2(self);
+        let absolute = self.unary(Acc::Abs(6.77e-5), |i| iv::dec(i, f64::acos));
+        inherited.worse(absolute)
+    }
+    /// The worse of absolute 6.77e-5 and inherited from atan2(x, sqrt(1 − x·x)).
+    fn asin(self) -> Self {
+        if iv::indet(self.i()) || self.lo < -1.0 || self.hi > 1.0 {
+            return Self::INDETERMINATE;
+        }
+        let one = Envelope::from_f32(1.0);
+        let inherited = self.atan2((one - self * self).sqrt());
+        let absolute = self.unary(Acc::Abs(6.77e-5), |i| iv::inc(i, f64::asin));
+        inherited.worse(absolute)
+    }
+    /// 4096 ULP.
+    fn atan(self) -> Self {
+        self.unary(Acc::Ulp(4096.0), |i| iv::inc(i, f64::atan))
+    }
+    /// 4096 ULP for |x| in [2⁻¹²⁶, 2¹²⁶], y finite and normal.
+    fn atan2(self, x: Self) -> Self {
+        if iv::indet(self.i()) || iv::indet(x.i()) {
+            return Self::INDETERMINATE;
+        }
+        let (xl, xh) = x.ftz();
+        let min_abs_x = if xl <= 0.0 && xh >= 0.0 {
+            0.0
+        } else {
+            xl.abs().min(xh.abs())
+        };
+        if min_abs_x < 2f64.powi(-126) || x.max_abs() > 2f64.powi(126) {
+            return Self::INDETERMINATE;
+        }
+        Self::round(iv::atan2(self.ftz(), (xl, xh)), Acc::Ulp(4096.0))
+    }
+    fn abs(self) -> Self {
+        self.unary(Acc::Exact, iv::abs)
+    }
+    fn min(self, o: Self) -> Self {
+        env_bin(self, o, iv::min)
+    }
+    fn max(self, o: Self) -> Self {
+        env_bin(self, o, iv::max)
+    }
+    fn floor(self) -> Self {
+        self.unary(Acc::Exact, |i| iv::floor_like(i, f64::floor))
+    }
+    fn ceil(self) -> Self {
+        self.unary(Acc::Exact, |i| iv::floor_like(i, f64::ceil))
+    }
+    fn round(self) -> Self {
+        self.unary(Acc::Exact, |i| iv::floor_like(i, f64::round_ties_even))
+    }
+    fn trunc(self) -> Self {
+        self.unary(Acc::Exact, |i| iv::floor_like(i, f64::trunc))
+    }
+    /// Inherited from the sum of x[i]·y[i], in an order the implementation chooses and possibly
+    /// fused: the exact sum, widened by the classic bound n·u·Σ|x[i]·y[i]| (Higham, "Accuracy and
+    /// Stability of Numerical Algorithms", eq. 3.5) with u = 2⁻²⁴ ≤ ulp(S)/2 — we allow (n + 1)
+    /// ULPs of S = Σ|x[i]·y[i]|, which covers every order of evaluation.
+    fn dot(x: &[Self], y: &[Self]) -> Self {
+        let mut s = (0.0, 0.0);
+        let mut mag = 0.0f64;
+        for (a, b) in x.iter().zip(y) {
+            if iv::indet(a.i()) || iv::indet(b.i()) {
+                return Self::INDETERMINATE;
+            }
+            let p = exact::mul(a.ftz(), b.ftz());
+            mag += p.0.abs().max(p.1.abs());
+            s = iv::add(s, p);
+        }
+        let w = (x.len() as f64 + 1.0) * ulp_f32(mag);
+        Self::round((s.0 - w, s.1 + w), Acc::Exact)
+    }
+    /// Any order of n − 1 correctly rounded additions is within (n − 1)·u·Σ|tᵢ| of the exact sum
+    /// (u = 2⁻²⁴, every partial sum is at most Σ|tᵢ|; Higham eq. 4.4), plus 2⁻¹²⁶ per operation
+    /// for a partial sum flushed to zero.
+    fn reassociated_sum(terms: &[Self], negate: &[bool]) -> Option<Self> {
+        let mut s = (0.0, 0.0);
+        let mut mag = 0.0;
+        for (t, &neg) in terms.iter().zip(negate) {
+            if iv::indet(t.i()) {
+                return Some(Self::INDETERMINATE);
+            }
+            let x = if neg { iv::neg(t.ftz()) } else { t.ftz() };
+            mag += t.max_abs();
+            s = iv::add(s, x);
+        }
+        let ops = (terms.len() - 1) as f64;
+        let w = ops * (mag * 2f64.powi(-24) + 2f64.powi(-126));
+        Some(Self::round((s.0 - w, s.1 + w), Acc::Exact))
+    }
+    /// Any order of m correctly rounded multiplications and d divisions (2.5 ULP ≤ 5u relative
+    /// each) is within a relative (1 + u)ᵐ (1 + 5u)ᵈ − 1 of the exact product. A partial product
+    /// that may fall below 2⁻¹²⁶ may be flushed to zero; one that may exceed f32's range has no bound.
+    fn reassociated_product(factors: &[Self], inverse: &[bool]) -> Option<Self> {
+        let u = 2f64.powi(-24);
+        let mut p = (1.0, 1.0);
+        let (mut smallest, mut largest) = (1.0f64, 1.0f64);
+        let (mut m, mut d) = (0i32, 0i32);
+        for (k, (f, &inv)) in factors.iter().zip(inverse).enumerate() {
+            if iv::indet(f.i()) {
+                return Some(Self::INDETERMINATE);
+            }
+            let x = f.ftz();
+            let (min_abs, max_abs) = if x.0 <= 0.0 && x.1 >= 0.0 {
+                (0.0, f.max_abs())
+            } else {
+                (x.0.abs().min(x.1.abs()), f.max_abs())
+            };
+            if inv {
+                if min_abs < 2f64.powi(-126) || max_abs > 2f64.powi(126) {
+                    return Some(Self::INDETERMINATE);
+                }
+                p = iv::div(p, x);
+                smallest *= (1.0 / max_abs).min(1.0);
+                largest *= (1.0 / min_abs).max(1.0);
+                d += 1;
+            } else {
+                p = iv::mul(p, x);
+                smallest *= min_abs.min(1.0);
+                largest *= max_abs.max(1.0);
+                if k > 0 {
+                    m += 1;
+                }
+            }
+        }
+        if largest > f32::MAX as f64 {
+            return Some(Self::INDETERMINATE);
+        }
+        let rho = (1.0 + u).powi(m) * (1.0 + 5.0 * u).powi(d) - 1.0 + 2f64.powi(-50);
+        let mag = p.0.abs().max(p.1.abs());
+        let (mut lo, mut hi) = (p.0 - rho * mag, p.1 + rho * mag);
+        if smallest < 2f64.powi(-126) {
+            lo = lo.min(0.0);
+            hi = hi.max(0.0);
+        }
+        Some(Self::round((lo, hi), Acc::Exact))
+    }
+    fn lt(self, o: Self) -> Tri {
+        iv::lt(self.i(), o.i())
+    }
+    fn le(self, o: Self) -> Tri {
+        iv::le(self.i(), o.i())
+    }
+    fn eq(self, o: Self) -> Tri {
+        iv::eq(self.i(), o.i())
+    }
+    fn hull(self, o: Self) -> Self {
+        let (lo, hi) = iv::hull(self.i(), o.i());
+        Envelope::new(lo, hi)
+    }
+    fn lo(self) -> f64 {
+        self.lo
+    }
+    fn hi(self) -> f64 {
+        self.hi
+    }
+}
+
+fn log_env(x: Envelope, f: fn(f64) -> f64) -> Envelope {
+    let (l, h) = x.ftz();
+    if iv::indet(x.i()) || l <= 0.0 {
+        return Envelope::INDETERMINATE;
+    }
+    let exact = iv::inc((l, h), f);
+    // Absolute 2⁻²¹ inside [0.5, 2], 3 ULP outside: the worse of the rules the interval meets.
+    let mut e = Envelope::round(exact, Acc::Exact);
+    if l <= 2.0 && h >= 0.5 {
+        e = e.worse(Envelope::round(exact, Acc::Abs(2f64.powi(-21))));
+    }
+    if l < 0.5 || h > 2.0 {
+        e = e.worse(Envelope::round(exact, Acc::Ulp(3.0)));
+    }
+    e
+}
+
+fn trig_env(x: Envelope, phase: f64) -> Envelope {
+    let pi = std::f32::consts::PI as f64;
+    if iv::indet(x.i()) || x.lo < -pi || x.hi > pi {
+        return Envelope::INDETERMINATE;
+    }
+    Envelope::round(iv::cos_shift(x.ftz(), phase), Acc::Abs(2f64.powi(-11)))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn envelope_of_a_sum_holds_the_f32_sum_and_the_exact_one() {
+        let a = 0.1f32;
+        let b = 0.7f32;
+        let e = Envelope::from_f32(a) + Envelope::from_f32(b);
+        let f = (a + b) as f64;
+        assert!(e.lo <= f && f <= e.hi);
+        let exact = a as f64 + b as f64;
+        assert!(e.lo <= exact && exact <= e.hi);
+        // correctly rounded: at most the two f32 neighbours of the exact sum
+        assert!(e.hi - e.lo <= ulp_f32(exact));
+    }
+
+    #[test]
+    fn division_by_a_possible_zero_is_indeterminate() {
+        let z = Envelope::new(-1e-3, 1e-3);
+        assert!((Envelope::from_f32(1.0) / z).indeterminate());
+        let z = Interval::new(0.0, 1.0);
+        assert!((Interval::from_f32(1.0) / z).indeterminate());
+    }
+
+    #[test]
+    fn pow_of_zero_is_indeterminate_in_wgsl_but_not_in_mathematics() {
+        let z = Envelope::from_f32(0.0);
+        assert!(z.pow(Envelope::from_f32(5.0)).indeterminate());
+        let z = Interval::from_f32(0.0);
+        let p = z.pow(Interval::from_f32(5.0));
+        assert!(!p.indeterminate() && p.lo <= 0.0 && p.hi >= 0.0);
+    }
+
+    #[test]
+    fn literal_cell_contains_the_real_it_was_rounded_from() {
+        let pi = Interval::wgsl_literal(std::f32::consts::PI);
+        assert!(pi.lo <= std::f64::consts::PI && std::f64::consts::PI <= pi.hi);
+        let c = Interval::c(0.16);
+        let l = Interval::wgsl_literal(0.16f32);
+        assert!(l.lo <= c.lo && c.hi <= l.hi);
+    }
+
+    #[test]
+    fn division_envelope_is_two_and_a_half_ulp() {
+        let q = Envelope::from_f32(1.0) / Envelope::from_f32(3.0);
+        let exact = 1.0 / 3.0;
+        let u = ulp_f32(exact);
+        assert!(q.lo <= exact - 2.5 * u && q.hi >= exact + 2.5 * u);
+        assert!(q.hi - q.lo <= 7.0 * u);
+    }
+
+    #[test]
+    fn trig_envelope_is_absolute() {
+        let c = Envelope::from_f32(0.5).cos();
+        let exact = 0.5f64.cos();
+        assert!(c.lo <= exact - 2f64.powi(-11) + 1e-9 && c.hi >= exact + 2f64.powi(-11) - 1e-9);
+    }
+}

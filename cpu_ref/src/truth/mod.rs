@@ -1,0 +1,5 @@
+//! Ground truth: integrals computed without the approximation under test, each with its own error
+//! estimate.
+
+pub mod albedo;
+pub mod quadrature;

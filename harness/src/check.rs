@@ -1,0 +1,286 @@
+//! Running kernels: one batch of cases on the GPU, through the interpreter (f32 envelope and
+//! tight interval of the WGSL) and through the reference, and the verdicts of each case.
+
+use crate::cases::{geometry, Phys};
+use crate::dispatch::GpuKernel;
+use crate::gpu::Gpu;
+use crate::interp::{Interp, Val};
+use crate::kernel::Kernel;
+use crate::shader::{Program, Reflected, Ty};
+use crate::verdict::{judge, ApproxCost, CaseRecord, KernelStats, Verdict};
+use cpu_ref::{Envelope, Interval, Real};
+use rayon::prelude::*;
+
+/// A kernel made ready: its function found and checked in the program, its wrapper compiled.
+pub struct Prepared {
+    pub kernel: Kernel,
+    pub reflected: Reflected,
+    pub gpu: GpuKernel,
+    /// The composed WGSL the GPU ran (library + generated wrapper).
+    pub wgsl: String,
+}
+
+/// Why a kernel cannot be checked in a given program.
+#[derive(Debug)]
+pub struct PrepareError(pub String);
+
+impl std::fmt::Display for PrepareError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}", self.0)
+    }
+}
+
+/// Check the function's reflected signature against the kernel's, by name, type and order.
+pub fn reflect(kernel: &Kernel, program: &Program) -> Result<Reflected, PrepareError> {
+    let Some(r) = program.reflect(kernel.name) else {
+        return Err(PrepareError(format!(
+            "the shader has no function {}; expected `{}`",
+            kernel.name,
+            kernel.signature()
+        )));
+    };
+    let got: Vec<(String, Ty)> = r.params.clone();
+    let want: Vec<(String, Ty)> = kernel
+        .params
+        .iter()
+        .map(|(n, t)| (n.to_string(), *t))
+        .collect();
+    if got != want || r.result != Some(kernel.result) {
+        let f = &program.module.functions[r.handle];
+        let at = program
+            .module
+            .functions
+            .get_span(r.handle)
+            .to_range()
+            .map(|x| format!("{}: ", program.locate(x.start as u32)))
+            .unwrap_or_default();
+        let _ = f;
+        let ps: Vec<String> = got
+            .iter()
+            .map(|(n, t)| format!("{n}: {}", t.wgsl()))
+            .collect();
+        return Err(PrepareError(format!(
+            "{at}{} has the signature `fn {}({}) -> {}`; pbrcheck expects `{}`",
+            kernel.name,
+            kernel.name,
+            ps.join(", "),
+            r.result.map(|t| t.wgsl()).unwrap_or("()"),
+            kernel.signature()
+        )));
+    }
+    Ok(r)
+}
+
+pub fn prepare(kernel: Kernel, program: &Program, gpu: &Gpu) -> Result<Prepared, PrepareError> {
+    let reflected = reflect(&kernel, program)?;
+    let wgsl = format!("{}{}", program.source.text, reflected.wrapper(kernel.name));
+    let g = gpu
+        .compile_kernel(&wgsl, reflected.in_stride(), reflected.out_stride())
+        .map_err(|e| {
+            PrepareError(format!(
+                "{}: the GPU wrapper did not compile: {e}",
+                kernel.name
+            ))
+        })?;
+    Ok(Prepared {
+        kernel,
+        reflected,
+        gpu: g,
+        wgsl,
+    })
+}
+
+/// The f32 arguments of the cases inside the kernel's domain, flattened.
+pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> (Vec<Phys>, Vec<f32>) {
+    let mut kept = Vec::with_capacity(cases.len());
+    let mut args = Vec::with_capacity(cases.len() * kernel.in_stride());
+    for p in cases {
+        let g = geometry(p);
+        if (kernel.domain.contains)(p, &g) {
+            kept.push(*p);
+            args.extend((kernel.args)(&g));
+        }
+    }
+    (kept, args)
+}
+
+/// CPU results of a batch, component-major per case: envelope and interval of the WGSL, and the
+/// reference's interval.
+pub struct CpuResults {
+    pub envelope: Vec<Envelope>,
+    pub math: Vec<Interval>,
+    pub reference: Vec<Interval>,
+}
+
+/// Interpret the WGSL function over columns of arguments with scalar R; row-major result.
+pub fn interpret<R: Real>(
+    program: &Program,
+    reflected: &Reflected,
+    args: &[f32],
+    n: usize,
+) -> Result<Vec<R>, String> {
+    let stride = reflected.in_stride();
+    let mut vals = Vec::with_capacity(reflected.params.len());
+    let mut k = 0;
+    for (_, t) in &reflected.params {
+        let w = t.width();
+        let cols: Vec<Vec<R>> = (0..w)
+            .map(|c| {
+                (0..n)
+                    .map(|i| R::from_f32(args[i * stride + k + c]))
+                    .collect()
+            })
+            .collect();
+        vals.push(Val::F(cols));
+        k += w;
+    }
+    let interp = Interp::new(&program.module);
+    let out = interp
+        .call::<R>(reflected.handle, vals, n)
+        .map_err(|e| match e.offset {
+            Some(o) => format!("{}: {e}", program.locate(o)),
+            None => e.to_string(),
+        })?;
+    let cols = out
+        .into_floats()
+        .ok_or_else(|| "the function does not return floats".to_string())?;
+    let w = cols.len();
+    let mut row = vec![R::zero(); n * w];
+    for (c, col) in cols.iter().enumerate() {
+        for i in 0..n {
+            row[i * w + c] = col[i];
+        }
+    }
+    Ok(row)
+}
+
+/// Cases per CPU work item: large enough to amortize walking the IR, small enough for the cache.
+pub const CPU_CHUNK: usize = 4096;
+
+pub fn cpu_side(
+    program: &Program,
+    reflected: &Reflected,
+    kernel: &Kernel,
+    args: &[f32],
+    n: usize,
+) -> Result<CpuResults, String> {
+    let stride = reflected.in_stride();
+    let out_w = reflected.out_stride();
+    let chunks: Vec<(usize, usize)> = (0..n)
+        .step_by(CPU_CHUNK)
+        .map(|s| (s, CPU_CHUNK.min(n - s)))
+        .collect();
+    let parts: Result<Vec<_>, String> = chunks
+        .par_iter()
+        .map(|&(s, m)| {
+            let a = &args[s * stride..(s + m) * stride];
+            let env = interpret::<Envelope>(program, reflected, a, m)?;
+            let math = interpret::<Interval>(program, reflected, a, m)?;
+            let mut reference = Vec::with_capacity(m * out_w);
+            let mut buf = vec![Interval::zero(); stride];
+            for i in 0..m {
+                for j in 0..stride {
+                    buf[j] = Interval::from_f32(a[i * stride + j]);
+                }
+                reference.extend((kernel.twin.interval)(&buf));
+            }
+            Ok((env, math, reference))
+        })
+        .collect();
+    let mut r = CpuResults {
+        envelope: Vec::with_capacity(n * out_w),
+        math: Vec::with_capacity(n * out_w),
+        reference: Vec::with_capacity(n * out_w),
+    };
+    for (e, m, f) in parts? {
+        r.envelope.extend(e);
+        r.math.extend(m);
+        r.reference.extend(f);
+    }
+    Ok(r)
+}
+
+/// Run one batch and fold its verdicts into `stats`; returns the per-case verdicts.
+pub fn run_batch(
+    p: &Prepared,
+    program: &Program,
+    gpu: &Gpu,
+    cases: &[Phys],
+    stats: &mut KernelStats,
+) -> Result<Vec<Verdict>, String> {
+    let (kept, args) = arguments(&p.kernel, cases);
+    let n = kept.len();
+    if n == 0 {
+        return Ok(vec![]);
+    }
+    let out = gpu.run(&p.gpu, &args, n);
+    let cpu = cpu_side(program, &p.reflected, &p.kernel, &args, n)?;
+    let (si, so) = (p.reflected.in_stride(), p.reflected.out_stride());
+    let mut verdicts = Vec::with_capacity(n);
+    for i in 0..n {
+        let r = i * so..(i + 1) * so;
+        let v = judge(
+            &out[r.clone()],
+            &cpu.envelope[r.clone()],
+            &cpu.math[r.clone()],
+            &cpu.reference[r.clone()],
+            p.kernel.budget,
+        );
+        stats.add(
+            || CaseRecord {
+                args: args[i * si..(i + 1) * si].to_vec(),
+                gpu: out[r.clone()].to_vec(),
+                envelope: cpu.envelope[r.clone()]
+                    .iter()
+                    .map(|e| (e.lo, e.hi))
+                    .collect(),
+                math: cpu.math[r.clone()].iter().map(|e| (e.lo, e.hi)).collect(),
+                reference: cpu.reference[r.clone()]
+                    .iter()
+                    .map(|e| (e.lo, e.hi))
+                    .collect(),
+                verdict: v,
+            },
+            &v,
+        );
+        verdicts.push(v);
+    }
+    Ok(verdicts)
+}
+
+/// What an approximation costs: its relative distance from the exact kernel on the same f32
+/// arguments, both evaluated by the reference in f64.
+pub fn approximation_cost(kernel: &Kernel, exact: &Kernel, cases: &[Phys]) -> ApproxCost {
+    let (_, args) = arguments(kernel, cases);
+    let s = kernel.in_stride().max(1);
+    let mut errs: Vec<f64> = args
+        .chunks(s)
+        .flat_map(|a| {
+            let a: Vec<f64> = a.iter().map(|&x| x as f64).collect();
+            let x = (kernel.twin.f64)(&a);
+            let y = (exact.twin.f64)(&a);
+            x.into_iter()
+                .zip(y)
+                .map(|(x, y)| {
+                    if y == 0.0 {
+                        (x - y).abs()
+                    } else {
+                        ((x - y) / y).abs()
+                    }
+                })
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    errs.sort_by(|a, b| a.total_cmp(b));
+    let q = |f: f64| {
+        errs.get(((errs.len() as f64 - 1.0) * f) as usize)
+            .cloned()
+            .unwrap_or(0.0)
+    };
+    ApproxCost {
+        exact: exact.name.into(),
+        rel_error_max: q(1.0),
+        rel_error_median: q(0.5),
+        rel_error_p95: q(0.95),
+    }
+}

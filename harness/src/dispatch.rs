@@ -1,0 +1,213 @@
+//! Batched execution on the GPU, split to the device's limits.
+
+use crate::gpu::Gpu;
+use crate::shader::WRAPPER_WORKGROUP;
+use wgpu::util::DeviceExt;
+
+/// A compiled kernel wrapper: its pipeline and how many f32 it reads and writes per case.
+pub struct GpuKernel {
+    pipeline: wgpu::ComputePipeline,
+    layout: wgpu::BindGroupLayout,
+    pub in_stride: usize,
+    pub out_stride: usize,
+}
+
+/// Buffers kept on the device between dispatches (for kernel-only throughput).
+pub struct Resident {
+    input: wgpu::Buffer,
+    output: wgpu::Buffer,
+    count: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    pub cases: usize,
+}
+
+impl Gpu {
+    /// Compile generated WGSL (library + wrapper). Errors carry wgpu's message.
+    pub fn compile_kernel(
+        &self,
+        wgsl: &str,
+        in_stride: usize,
+        out_stride: usize,
+    ) -> Result<GpuKernel, String> {
+        let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
+        // An explicit layout, so a kernel without arguments may leave its input binding unused.
+        let entry = |binding: u32, ty: wgpu::BufferBindingType| wgpu::BindGroupLayoutEntry {
+            binding,
+            visibility: wgpu::ShaderStages::COMPUTE,
+            ty: wgpu::BindingType::Buffer {
+                ty,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        };
+        let layout = self
+            .device
+            .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+                label: Some("pbrcheck kernel"),
+                entries: &[
+                    entry(0, wgpu::BufferBindingType::Storage { read_only: true }),
+                    entry(1, wgpu::BufferBindingType::Storage { read_only: false }),
+                    entry(2, wgpu::BufferBindingType::Uniform),
+                ],
+            });
+        let pipeline_layout = self
+            .device
+            .create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+                label: Some("pbrcheck kernel"),
+                bind_group_layouts: &[Some(&layout)],
+                immediate_size: 0,
+            });
+        let module = self
+            .device
+            .create_shader_module(wgpu::ShaderModuleDescriptor {
+                label: Some("pbrcheck kernel"),
+                source: wgpu::ShaderSource::Wgsl(wgsl.into()),
+            });
+        let pipeline = self
+            .device
+            .create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+                label: Some("pbrcheck kernel"),
+                layout: Some(&pipeline_layout),
+                module: &module,
+                entry_point: Some("pbrcheck_main"),
+                compilation_options: Default::default(),
+                cache: None,
+            });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(e.to_string());
+        }
+        Ok(GpuKernel {
+            pipeline,
+            layout,
+            in_stride,
+            out_stride,
+        })
+    }
+
+    /// The most cases one dispatch may take: the storage binding size and the 2D workgroup grid.
+    pub fn max_cases_per_dispatch(&self, k: &GpuKernel) -> usize {
+        let bytes = self.limits.max_storage_buffer_binding_size as usize;
+        let per_case = 4 * k.in_stride.max(k.out_stride).max(1);
+        let grid = self.limits.max_compute_workgroups_per_dimension as usize;
+        (bytes / per_case)
+            .min(grid * grid * WRAPPER_WORKGROUP as usize)
+            .max(1)
+    }
+
+    fn workgroups(&self, cases: usize) -> (u32, u32) {
+        let groups = cases.div_ceil(WRAPPER_WORKGROUP as usize).max(1);
+        let max = self.limits.max_compute_workgroups_per_dimension as usize;
+        if groups <= max {
+            (groups as u32, 1)
+        } else {
+            (max as u32, groups.div_ceil(max) as u32)
+        }
+    }
+
+    pub fn resident(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Resident {
+        let input_buf = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("pbrcheck in"),
+                contents: bytemuck::cast_slice(if input.is_empty() { &[0f32] } else { input }),
+                usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_DST,
+            });
+        let out_len = (cases * k.out_stride).max(1) * 4;
+        let output = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pbrcheck out"),
+            size: out_len as u64,
+            usage: wgpu::BufferUsages::STORAGE | wgpu::BufferUsages::COPY_SRC,
+            mapped_at_creation: false,
+        });
+        let count = self
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("pbrcheck count"),
+                contents: bytemuck::cast_slice(&[cases as u32, 0, 0, 0]),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+        let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &k.layout,
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: input_buf.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 1,
+                    resource: output.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding: 2,
+                    resource: count.as_entire_binding(),
+                },
+            ],
+        });
+        Resident {
+            input: input_buf,
+            output,
+            count,
+            bind,
+            cases,
+        }
+    }
+
+    /// Run the kernel over resident buffers `times` times and wait (no readback).
+    pub fn dispatch_resident(&self, k: &GpuKernel, r: &Resident, times: usize) {
+        let (x, y) = self.workgroups(r.cases);
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        for _ in 0..times {
+            let mut pass = enc.begin_compute_pass(&wgpu::ComputePassDescriptor {
+                label: None,
+                timestamp_writes: None,
+            });
+            pass.set_pipeline(&k.pipeline);
+            pass.set_bind_group(0, &r.bind, &[]);
+            pass.dispatch_workgroups(x, y, 1);
+        }
+        self.queue.submit([enc.finish()]);
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+        let _ = (&r.input, &r.count);
+    }
+
+    fn read_back(&self, r: &Resident, k: &GpuKernel) -> Vec<f32> {
+        let size = (r.cases * k.out_stride).max(1) as u64 * 4;
+        let staging = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("pbrcheck staging"),
+            size,
+            usage: wgpu::BufferUsages::MAP_READ | wgpu::BufferUsages::COPY_DST,
+            mapped_at_creation: false,
+        });
+        let mut enc = self.device.create_command_encoder(&Default::default());
+        enc.copy_buffer_to_buffer(&r.output, 0, &staging, 0, size);
+        self.queue.submit([enc.finish()]);
+        let slice = staging.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
+        let data = slice.get_mapped_range().expect("mapped read-back buffer");
+        let mut out: Vec<f32> = bytemuck::cast_slice(&data).to_vec();
+        drop(data);
+        staging.unmap();
+        out.truncate(r.cases * k.out_stride);
+        out
+    }
+
+    /// Run `cases` cases whose f32 arguments are packed `in_stride` per case; returns
+    /// `out_stride` f32 per case. Splits into as many dispatches as the limits need.
+    pub fn run(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Vec<f32> {
+        let chunk = self.max_cases_per_dispatch(k);
+        let mut out = Vec::with_capacity(cases * k.out_stride);
+        let mut start = 0;
+        while start < cases {
+            let n = chunk.min(cases - start);
+            let slice = &input[start * k.in_stride..(start + n) * k.in_stride];
+            let r = self.resident(k, slice, n);
+            self.dispatch_resident(k, &r, 1);
+            out.extend(self.read_back(&r, k));
+            start += n;
+        }
+        out
+    }
+}

@@ -1,0 +1,122 @@
+//! One wgpu device: a hardware adapter when there is one, lavapipe otherwise. The adapter's name
+//! and driver go into every output.
+
+use serde::Serialize;
+
+/// What ran the GPU side, as every report names it.
+#[derive(Clone, Debug, Serialize)]
+pub struct AdapterReport {
+    pub name: String,
+    pub driver: String,
+    pub driver_info: String,
+    pub backend: String,
+    pub device_type: String,
+    pub wgpu: String,
+    pub naga: String,
+    pub max_storage_buffer_binding_size: u64,
+    pub max_compute_workgroups_per_dimension: u32,
+    pub max_compute_invocations_per_workgroup: u32,
+}
+
+pub struct Gpu {
+    pub device: wgpu::Device,
+    pub queue: wgpu::Queue,
+    pub info: wgpu::AdapterInfo,
+    pub limits: wgpu::Limits,
+}
+
+/// No usable adapter: the CLI exits 3 with this text.
+#[derive(Debug)]
+pub struct NoAdapter {
+    pub message: String,
+}
+
+impl std::fmt::Display for NoAdapter {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}", self.message)
+    }
+}
+
+pub const INSTALL_HINT: &str = "pbrcheck needs a Vulkan adapter. Without a GPU, install Mesa's \
+software rasterizer lavapipe: `sudo apt-get update && sudo apt-get install -y mesa-vulkan-drivers` \
+(Debian, Ubuntu).";
+
+impl Gpu {
+    /// Open a device. `choice` picks an adapter whose name contains it (case-insensitive);
+    /// otherwise the first hardware adapter, then any other (lavapipe is a `Cpu` adapter).
+    pub fn open(choice: Option<&str>) -> Result<Gpu, NoAdapter> {
+        let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
+            backends: wgpu::Backends::VULKAN | wgpu::Backends::METAL,
+            ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
+        });
+        let adapters = pollster::block_on(instance.enumerate_adapters(wgpu::Backends::all()));
+        if adapters.is_empty() {
+            return Err(NoAdapter {
+                message: format!("no GPU adapter found. {INSTALL_HINT}"),
+            });
+        }
+        let names: Vec<String> = adapters.iter().map(|a| a.get_info().name).collect();
+        let adapter = match choice {
+            Some(want) => {
+                let w = want.to_lowercase();
+                adapters
+                    .into_iter()
+                    .find(|a| a.get_info().name.to_lowercase().contains(&w))
+                    .ok_or_else(|| NoAdapter {
+                        message: format!(
+                            "no adapter matches --adapter {want:?}; found: {}",
+                            names.join(", ")
+                        ),
+                    })?
+            }
+            None => {
+                let rank = |a: &wgpu::Adapter| match a.get_info().device_type {
+                    wgpu::DeviceType::DiscreteGpu => 0,
+                    wgpu::DeviceType::IntegratedGpu => 1,
+                    wgpu::DeviceType::VirtualGpu => 2,
+                    wgpu::DeviceType::Cpu => 3,
+                    wgpu::DeviceType::Other => 4,
+                };
+                let mut v = adapters;
+                v.sort_by_key(rank);
+                v.into_iter().next().unwrap()
+            }
+        };
+        let info = adapter.get_info();
+        let limits = adapter.limits();
+        let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("pbrcheck"),
+            required_limits: limits.clone(),
+            ..Default::default()
+        }))
+        .map_err(|e| NoAdapter {
+            message: format!(
+                "adapter {} refused a device: {e}. {INSTALL_HINT}",
+                info.name
+            ),
+        })?;
+        Ok(Gpu {
+            device,
+            queue,
+            info,
+            limits,
+        })
+    }
+
+    pub fn report(&self) -> AdapterReport {
+        AdapterReport {
+            name: self.info.name.clone(),
+            driver: self.info.driver.clone(),
+            driver_info: self.info.driver_info.clone(),
+            backend: format!("{:?}", self.info.backend),
+            device_type: format!("{:?}", self.info.device_type),
+            wgpu: "30".into(),
+            naga: "30".into(),
+            max_storage_buffer_binding_size: self.limits.max_storage_buffer_binding_size as u64,
+            max_compute_workgroups_per_dimension: self.limits.max_compute_workgroups_per_dimension,
+            max_compute_invocations_per_workgroup: self
+                .limits
+                .max_compute_invocations_per_workgroup,
+        }
+    }
+}

@@ -1,0 +1,1307 @@
+//! Evaluates a WGSL function's naga IR on the CPU with any [`Real`].
+//!
+//! The interpreter runs a whole batch at once: every value is a column per component over all
+//! cases (lanes), and each IR operation is applied to the whole column before the next, so the
+//! cost of walking the IR is paid once per batch rather than once per case. Control flow is
+//! executed with per-lane masks, as a GPU runs a divergent branch. Where a branch condition is
+//! ambiguous inside the envelope (a comparison that may go either way), both branches run and
+//! their results are joined by the hull; if the two branches would leave the function or a loop
+//! differently, that lane's result is indeterminate.
+//!
+//! Supported: f32 / i32 / u32 / bool scalars and vectors, constants, locals, calls, if, loop
+//! (for and while lower to it), break, continue, return, and the math built-ins shading code uses.
+//! Anything else is an [`InterpError`] naming the construct and its source location.
+
+use cpu_ref::{Real, Tri};
+use naga::{
+    BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
+    Module, ScalarKind, Statement as S, TypeInner, UnaryOperator as Uo,
+};
+use std::rc::Rc;
+
+/// A construct the interpreter does not evaluate, with where it is.
+#[derive(Debug, Clone)]
+pub struct InterpError {
+    pub construct: String,
+    /// Byte offset into the composed source, when naga kept a span.
+    pub offset: Option<u32>,
+}
+
+impl std::fmt::Display for InterpError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(
+            f,
+            "unsupported by pbrcheck's interpreter: {}",
+            self.construct
+        )
+    }
+}
+
+type Res<T> = Result<T, InterpError>;
+
+fn unsupported<T>(what: impl Into<String>, offset: Option<u32>) -> Res<T> {
+    Err(InterpError {
+        construct: what.into(),
+        offset,
+    })
+}
+
+/// A value over all lanes: one column per vector component.
+#[derive(Clone, Debug)]
+pub enum Val<R> {
+    F(Vec<Vec<R>>),
+    /// Integers, exact; `signed` tells i32 from u32 for wrapping.
+    I(Vec<Vec<i64>>, bool),
+    B(Vec<Vec<Tri>>),
+    /// A pointer to a local variable, or to one component of it.
+    Ptr(usize, Option<usize>),
+}
+
+impl<R: Real> Val<R> {
+    fn comps(&self) -> usize {
+        match self {
+            Val::F(c) => c.len(),
+            Val::I(c, _) => c.len(),
+            Val::B(c) => c.len(),
+            Val::Ptr(..) => 0,
+        }
+    }
+    fn component(&self, i: usize) -> Val<R> {
+        match self {
+            Val::F(c) => Val::F(vec![c[i].clone()]),
+            Val::I(c, s) => Val::I(vec![c[i].clone()], *s),
+            Val::B(c) => Val::B(vec![c[i].clone()]),
+            Val::Ptr(l, _) => Val::Ptr(*l, Some(i)),
+        }
+    }
+    /// Copy lanes where `mask` holds from `src` into self.
+    fn blend(&mut self, src: &Val<R>, mask: &[bool]) {
+        fn go<T: Copy>(d: &mut [Vec<T>], s: &[Vec<T>], m: &[bool]) {
+            for (dc, sc) in d.iter_mut().zip(s) {
+                for ((dv, sv), &k) in dc.iter_mut().zip(sc).zip(m) {
+                    if k {
+                        *dv = *sv;
+                    }
+                }
+            }
+        }
+        match (self, src) {
+            (Val::F(d), Val::F(s)) => go(d, s, mask),
+            (Val::I(d, _), Val::I(s, _)) => go(d, s, mask),
+            (Val::B(d), Val::B(s)) => go(d, s, mask),
+            _ => {}
+        }
+    }
+    /// Hull lanes where `mask` holds with `src`.
+    fn hull_with(&mut self, src: &Val<R>, mask: &[bool]) {
+        match (self, src) {
+            (Val::F(d), Val::F(s)) => {
+                for (dc, sc) in d.iter_mut().zip(s) {
+                    for ((dv, sv), &k) in dc.iter_mut().zip(sc).zip(mask) {
+                        if k {
+                            *dv = dv.hull(*sv);
+                        }
+                    }
+                }
+            }
+            (Val::B(d), Val::B(s)) => {
+                for (dc, sc) in d.iter_mut().zip(s) {
+                    for ((dv, sv), &k) in dc.iter_mut().zip(sc).zip(mask) {
+                        if k && *dv != *sv {
+                            *dv = Tri::Both;
+                        }
+                    }
+                }
+            }
+            (Val::I(d, _), Val::I(s, _)) => {
+                // Integers cannot hold two values: a lane where they differ is marked by the caller.
+                let _ = (d, s);
+            }
+            _ => {}
+        }
+    }
+    fn set_nan(&mut self, mask: &[bool]) {
+        if let Val::F(d) = self {
+            for c in d.iter_mut() {
+                for (v, &k) in c.iter_mut().zip(mask) {
+                    if k {
+                        *v = R::nan();
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// A constant of the module: scalar components, evaluated once.
+#[derive(Clone, Debug)]
+enum ConstVal {
+    F(Vec<f32>),
+    I(Vec<i64>, bool),
+    B(Vec<bool>),
+}
+
+/// The interpreter over one validated module.
+pub struct Interp<'m> {
+    pub module: &'m Module,
+}
+
+struct Frame<R> {
+    exprs: Vec<Option<Rc<Val<R>>>>,
+    locals: Vec<Val<R>>,
+    args: Vec<Rc<Val<R>>>,
+    ret: Option<Val<R>>,
+    returned: Vec<bool>,
+    brk: Vec<bool>,
+    cont: Vec<bool>,
+    indet: Vec<bool>,
+}
+
+const MAX_LOOP_ITERATIONS: usize = 1 << 20;
+
+impl<'m> Interp<'m> {
+    pub fn new(module: &'m Module) -> Self {
+        Interp { module }
+    }
+
+    /// Call `func` on `n` lanes. Each argument is a value with one column per component. The result
+    /// has one column per component; lanes whose control flow diverged ambiguously are NaN.
+    pub fn call<R: Real>(
+        &self,
+        func: Handle<Function>,
+        args: Vec<Val<R>>,
+        n: usize,
+    ) -> Res<Val<R>> {
+        let mask = vec![true; n];
+        self.call_masked(func, args.into_iter().map(Rc::new).collect(), &mask)
+    }
+
+    fn call_masked<R: Real>(
+        &self,
+        func: Handle<Function>,
+        args: Vec<Rc<Val<R>>>,
+        mask: &[bool],
+    ) -> Res<Val<R>> {
+        let f = &self.module.functions[func];
+        let n = mask.len();
+        let mut locals = Vec::with_capacity(f.local_variables.len());
+        for (_, lv) in f.local_variables.iter() {
+            let mut v = self.zero_of(lv.ty, n, None)?;
+            if let Some(init) = lv.init {
+                // Local initializers are constant expressions in the function's arena.
+                let frame_tmp = Frame::<R> {
+                    exprs: vec![None; f.expressions.len()],
+                    locals: vec![],
+                    args: args.clone(),
+                    ret: None,
+                    returned: vec![false; n],
+                    brk: vec![false; n],
+                    cont: vec![false; n],
+                    indet: vec![false; n],
+                };
+                let mut fr = frame_tmp;
+                v = (*self.eval(f, &mut fr, init, n)?).clone();
+            }
+            locals.push(v);
+        }
+        let mut fr = Frame {
+            exprs: vec![None; f.expressions.len()],
+            locals,
+            args,
+            ret: None,
+            returned: vec![false; n],
+            brk: vec![false; n],
+            cont: vec![false; n],
+            indet: vec![false; n],
+        };
+        if let Some(res) = &f.result {
+            fr.ret = Some(self.zero_of(res.ty, n, None)?);
+        }
+        self.exec_block(f, &mut fr, &f.body, mask)?;
+        let mut ret = fr.ret.take().unwrap_or(Val::F(vec![]));
+        ret.set_nan(&fr.indet);
+        Ok(ret)
+    }
+
+    fn zero_of<R: Real>(&self, ty: Handle<naga::Type>, n: usize, span: Option<u32>) -> Res<Val<R>> {
+        let (comps, kind, width) = match &self.module.types[ty].inner {
+            TypeInner::Scalar(s) => (1, s.kind, s.width),
+            TypeInner::Vector { size, scalar } => (*size as usize, scalar.kind, scalar.width),
+            other => return unsupported(format!("values of type {other:?}"), span),
+        };
+        Ok(match kind {
+            ScalarKind::Float if width == 4 => Val::F(vec![vec![R::zero(); n]; comps]),
+            ScalarKind::Sint => Val::I(vec![vec![0; n]; comps], true),
+            ScalarKind::Uint => Val::I(vec![vec![0; n]; comps], false),
+            ScalarKind::Bool => Val::B(vec![vec![Tri::False; n]; comps]),
+            _ => return unsupported(format!("scalars of kind {kind:?} width {width}"), span),
+        })
+    }
+
+    fn span_of(f: &Function, h: Handle<naga::Expression>) -> Option<u32> {
+        let s = f.expressions.get_span(h);
+        if s.is_defined() {
+            Some(s.to_range().map(|r| r.start as u32).unwrap_or(0))
+        } else {
+            None
+        }
+    }
+
+    // ------------------------------------------------------------ statements
+
+    fn live<R>(fr: &Frame<R>, mask: &[bool]) -> Vec<bool> {
+        mask.iter()
+            .enumerate()
+            .map(|(i, &m)| m && !fr.returned[i] && !fr.brk[i] && !fr.cont[i])
+            .collect()
+    }
+
+    fn exec_block<R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<R>,
+        block: &Block,
+        mask: &[bool],
+    ) -> Res<()> {
+        for (stmt, span) in block.span_iter() {
+            let offset = span.to_range().map(|r| r.start as u32);
+            let live = Self::live(fr, mask);
+            if !live.iter().any(|&b| b) {
+                return Ok(());
+            }
+            let n = mask.len();
+            match stmt {
+                S::Emit(range) => {
+                    for h in range.clone() {
+                        let v = self.eval_uncached(f, fr, h, n)?;
+                        fr.exprs[h.index()] = Some(v);
+                    }
+                }
+                S::Block(b) => self.exec_block(f, fr, b, &live)?,
+                S::If {
+                    condition,
+                    accept,
+                    reject,
+                } => {
+                    let c = self.eval(f, fr, *condition, n)?;
+                    let Val::B(c) = &*c else {
+                        return unsupported("a non-boolean if condition", offset);
+                    };
+                    let c = &c[0];
+                    let t: Vec<bool> = live.iter().zip(c).map(|(&l, &c)| l && c.may()).collect();
+                    let e: Vec<bool> = live
+                        .iter()
+                        .zip(c)
+                        .map(|(&l, &c)| l && c != Tri::True)
+                        .collect();
+                    let both: Vec<bool> = live
+                        .iter()
+                        .zip(c)
+                        .map(|(&l, &c)| l && c == Tri::Both)
+                        .collect();
+                    if !both.iter().any(|&b| b) {
+                        self.exec_block(f, fr, accept, &t)?;
+                        self.exec_block(f, fr, reject, &e)?;
+                    } else {
+                        self.exec_both(f, fr, accept, reject, &t, &e, &both)?;
+                    }
+                }
+                S::Loop {
+                    body,
+                    continuing,
+                    break_if,
+                } => {
+                    let saved_brk = std::mem::replace(&mut fr.brk, vec![false; n]);
+                    let saved_cont = std::mem::replace(&mut fr.cont, vec![false; n]);
+                    let mut iterations = 0;
+                    loop {
+                        let live_now = Self::live(fr, &live);
+                        if !live_now.iter().any(|&b| b) {
+                            break;
+                        }
+                        self.exec_block(f, fr, body, &live_now)?;
+                        fr.cont = vec![false; n];
+                        let live_now = Self::live(fr, &live);
+                        self.exec_block(f, fr, continuing, &live_now)?;
+                        if let Some(bi) = break_if {
+                            let c = self.eval(f, fr, *bi, n)?;
+                            let Val::B(c) = &*c else {
+                                return unsupported("a non-boolean break-if", offset);
+                            };
+                            for i in 0..n {
+                                if live_now[i] {
+                                    match c[0][i] {
+                                        Tri::True => fr.brk[i] = true,
+                                        Tri::Both => {
+                                            fr.brk[i] = true;
+                                            fr.indet[i] = true;
+                                        }
+                                        Tri::False => {}
+                                    }
+                                }
+                            }
+                        }
+                        iterations += 1;
+                        if iterations > MAX_LOOP_ITERATIONS {
+                            return unsupported(
+                                format!("a loop that ran past {MAX_LOOP_ITERATIONS} iterations"),
+                                offset,
+                            );
+                        }
+                    }
+                    fr.brk = saved_brk;
+                    fr.cont = saved_cont;
+                }
+                S::Break => {
+                    for i in 0..n {
+                        if live[i] {
+                            fr.brk[i] = true;
+                        }
+                    }
+                }
+                S::Continue => {
+                    for i in 0..n {
+                        if live[i] {
+                            fr.cont[i] = true;
+                        }
+                    }
+                }
+                S::Return { value } => {
+                    if let Some(v) = value {
+                        let v = self.eval(f, fr, *v, n)?;
+                        if let Some(r) = fr.ret.as_mut() {
+                            r.blend(&v, &live);
+                        }
+                    }
+                    for i in 0..n {
+                        if live[i] {
+                            fr.returned[i] = true;
+                        }
+                    }
+                }
+                S::Store { pointer, value } => {
+                    let p = self.eval(f, fr, *pointer, n)?;
+                    let Val::Ptr(local, comp) = &*p else {
+                        return unsupported(
+                            "a store through a pointer that is not a local",
+                            offset,
+                        );
+                    };
+                    let v = self.eval(f, fr, *value, n)?;
+                    let (local, comp) = (*local, *comp);
+                    match comp {
+                        None => fr.locals[local].blend(&v, &live),
+                        Some(c) => {
+                            let mut whole = fr.locals[local].clone();
+                            let mut part = whole.component(c);
+                            part.blend(&v, &live);
+                            set_component(&mut whole, c, part);
+                            fr.locals[local] = whole;
+                        }
+                    }
+                }
+                S::Call {
+                    function,
+                    arguments,
+                    result,
+                } => {
+                    let mut args = Vec::with_capacity(arguments.len());
+                    for a in arguments {
+                        args.push(self.eval(f, fr, *a, n)?);
+                    }
+                    let r = self.call_masked(*function, args, &live)?;
+                    if let Some(h) = result {
+                        fr.exprs[h.index()] = Some(Rc::new(r));
+                    }
+                }
+                S::Kill => return unsupported("discard", offset),
+                S::Switch { .. } => return unsupported("switch", offset),
+                other => return unsupported(format!("the statement {}", stmt_name(other)), offset),
+            }
+        }
+        Ok(())
+    }
+
+    /// Both branches of an `if` for lanes whose condition is ambiguous: run each from the same
+    /// state and join them by the hull.
+    #[allow(clippy::too_many_arguments)]
+    fn exec_both<R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<R>,
+        accept: &Block,
+        reject: &Block,
+        t: &[bool],
+        e: &[bool],
+        both: &[bool],
+    ) -> Res<()> {
+        let saved = (
+            fr.locals.clone(),
+            fr.ret.clone(),
+            fr.returned.clone(),
+            fr.brk.clone(),
+            fr.cont.clone(),
+        );
+        self.exec_block(f, fr, accept, t)?;
+        let a = (
+            std::mem::replace(&mut fr.locals, saved.0),
+            std::mem::replace(&mut fr.ret, saved.1),
+            std::mem::replace(&mut fr.returned, saved.2),
+            std::mem::replace(&mut fr.brk, saved.3),
+            std::mem::replace(&mut fr.cont, saved.4),
+        );
+        self.exec_block(f, fr, reject, e)?;
+        let n = t.len();
+        // lanes that only took the accept branch take its state
+        let only_t: Vec<bool> = (0..n).map(|i| t[i] && !both[i]).collect();
+        for (dst, src) in fr.locals.iter_mut().zip(&a.0) {
+            dst.blend(src, &only_t);
+            dst.hull_with(src, both);
+        }
+        if let (Some(dst), Some(src)) = (fr.ret.as_mut(), a.1.as_ref()) {
+            dst.blend(src, &only_t);
+            dst.hull_with(src, both);
+        }
+        for i in 0..n {
+            if only_t[i] {
+                fr.returned[i] = a.2[i];
+                fr.brk[i] = a.3[i];
+                fr.cont[i] = a.4[i];
+            } else if both[i]
+                && (fr.returned[i] != a.2[i] || fr.brk[i] != a.3[i] || fr.cont[i] != a.4[i])
+            {
+                // The two branches leave differently: no single bound for this lane.
+                fr.indet[i] = true;
+                fr.returned[i] = true;
+            }
+        }
+        // integer locals that differ between the branches
+        for (dst, src) in fr.locals.iter().zip(&a.0) {
+            if let (Val::I(d, _), Val::I(s, _)) = (dst, src) {
+                for (dc, sc) in d.iter().zip(s) {
+                    for i in 0..n {
+                        if both[i] && dc[i] != sc[i] {
+                            fr.indet[i] = true;
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    // ------------------------------------------------------------ expressions
+
+    fn eval<R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<R>,
+        h: Handle<naga::Expression>,
+        n: usize,
+    ) -> Res<Rc<Val<R>>> {
+        if let Some(v) = &fr.exprs[h.index()] {
+            return Ok(v.clone());
+        }
+        let v = self.eval_uncached(f, fr, h, n)?;
+        fr.exprs[h.index()] = Some(v.clone());
+        Ok(v)
+    }
+
+    fn eval_uncached<R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<R>,
+        h: Handle<naga::Expression>,
+        n: usize,
+    ) -> Res<Rc<Val<R>>> {
+        let span = Self::span_of(f, h);
+        let v: Val<R> = match &f.expressions[h] {
+            E::Literal(l) => const_to_val(literal(l, span)?, n),
+            E::Constant(c) => {
+                let init = self.module.constants[*c].init;
+                const_to_val(self.eval_const(init, span)?, n)
+            }
+            E::ZeroValue(ty) => self.zero_of(*ty, n, span)?,
+            E::FunctionArgument(i) => return Ok(fr.args[*i as usize].clone()),
+            E::LocalVariable(l) => Val::Ptr(l.index(), None),
+            E::Load { pointer } => {
+                let p = self.eval(f, fr, *pointer, n)?;
+                match &*p {
+                    Val::Ptr(l, None) => fr.locals[*l].clone(),
+                    Val::Ptr(l, Some(c)) => fr.locals[*l].component(*c),
+                    _ => return unsupported("a load through a non-local pointer", span),
+                }
+            }
+            E::Compose { components, .. } => {
+                let mut out: Option<Val<R>> = None;
+                for c in components {
+                    let v = self.eval(f, fr, *c, n)?;
+                    out = Some(match out {
+                        None => (*v).clone(),
+                        Some(o) => concat(o, &v, span)?,
+                    });
+                }
+                out.unwrap()
+            }
+            E::Splat { size, value } => {
+                let v = self.eval(f, fr, *value, n)?;
+                let k = *size as usize;
+                match &*v {
+                    Val::F(c) => Val::F(vec![c[0].clone(); k]),
+                    Val::I(c, s) => Val::I(vec![c[0].clone(); k], *s),
+                    Val::B(c) => Val::B(vec![c[0].clone(); k]),
+                    Val::Ptr(..) => return unsupported("splat of a pointer", span),
+                }
+            }
+            E::Swizzle {
+                size,
+                vector,
+                pattern,
+            } => {
+                let v = self.eval(f, fr, *vector, n)?;
+                let idx: Vec<usize> = pattern[..*size as usize]
+                    .iter()
+                    .map(|c| *c as usize)
+                    .collect();
+                match &*v {
+                    Val::F(c) => Val::F(idx.iter().map(|&i| c[i].clone()).collect()),
+                    Val::I(c, s) => Val::I(idx.iter().map(|&i| c[i].clone()).collect(), *s),
+                    Val::B(c) => Val::B(idx.iter().map(|&i| c[i].clone()).collect()),
+                    Val::Ptr(..) => return unsupported("swizzle of a pointer", span),
+                }
+            }
+            E::AccessIndex { base, index } => {
+                let v = self.eval(f, fr, *base, n)?;
+                let i = *index as usize;
+                match &*v {
+                    Val::Ptr(l, None) => Val::Ptr(*l, Some(i)),
+                    Val::Ptr(_, Some(_)) => return unsupported("nested access", span),
+                    other => other.component(i),
+                }
+            }
+            E::Access { base, index } => {
+                let v = self.eval(f, fr, *base, n)?;
+                let ix = self.eval(f, fr, *index, n)?;
+                let Val::I(ix, _) = &*ix else {
+                    return unsupported("a non-integer index", span);
+                };
+                match &*v {
+                    Val::F(c) => {
+                        let k = c.len() as i64;
+                        Val::F(vec![(0..n)
+                            .map(|lane| c[ix[0][lane].clamp(0, k - 1) as usize][lane])
+                            .collect()])
+                    }
+                    _ => return unsupported("a dynamic index into this value", span),
+                }
+            }
+            E::Unary { op, expr } => {
+                let v = self.eval(f, fr, *expr, n)?;
+                match (op, &*v) {
+                    (Uo::Negate, Val::F(c)) => Val::F(map_cols(c, |x| -x)),
+                    (Uo::Negate, Val::I(c, s)) => {
+                        let s = *s;
+                        Val::I(
+                            c.iter()
+                                .map(|col| col.iter().map(|&x| wrap(-x, s)).collect())
+                                .collect(),
+                            s,
+                        )
+                    }
+                    (Uo::LogicalNot, Val::B(c)) => Val::B(
+                        c.iter()
+                            .map(|col| col.iter().map(|x| x.not()).collect())
+                            .collect(),
+                    ),
+                    (Uo::BitwiseNot, Val::I(c, s)) => {
+                        let s = *s;
+                        Val::I(
+                            c.iter()
+                                .map(|col| col.iter().map(|&x| wrap(!x, s)).collect())
+                                .collect(),
+                            s,
+                        )
+                    }
+                    _ => return unsupported(format!("the unary operator {op:?} here"), span),
+                }
+            }
+            E::Binary { op, left, right } => {
+                let a = self.eval(f, fr, *left, n)?;
+                let b = self.eval(f, fr, *right, n)?;
+                let v = binary(*op, &a, &b, span)?;
+                self.reassociated(f, fr, h, v, n)?
+            }
+            E::Select {
+                condition,
+                accept,
+                reject,
+            } => {
+                let c = self.eval(f, fr, *condition, n)?;
+                let a = self.eval(f, fr, *accept, n)?;
+                let b = self.eval(f, fr, *reject, n)?;
+                let Val::B(c) = &*c else {
+                    return unsupported("a non-boolean select condition", span);
+                };
+                match (&*a, &*b) {
+                    (Val::F(a), Val::F(b)) => Val::F(
+                        a.iter()
+                            .zip(b)
+                            .enumerate()
+                            .map(|(k, (ac, bc))| {
+                                let cc = &c[if c.len() == 1 { 0 } else { k }];
+                                (0..n).map(|i| R::select(cc[i], ac[i], bc[i])).collect()
+                            })
+                            .collect(),
+                    ),
+                    (Val::I(a, s), Val::I(b, _)) => {
+                        let mut out = a.clone();
+                        for (k, col) in out.iter_mut().enumerate() {
+                            let cc = &c[if c.len() == 1 { 0 } else { k }];
+                            for i in 0..n {
+                                match cc[i] {
+                                    Tri::True => {}
+                                    Tri::False => col[i] = b[k][i],
+                                    Tri::Both => {
+                                        if col[i] != b[k][i] {
+                                            return unsupported(
+                                                "an integer select whose condition is ambiguous",
+                                                span,
+                                            );
+                                        }
+                                    }
+                                }
+                            }
+                        }
+                        Val::I(out, *s)
+                    }
+                    (Val::B(a), Val::B(b)) => Val::B(
+                        a.iter()
+                            .zip(b)
+                            .enumerate()
+                            .map(|(k, (ac, bc))| {
+                                let cc = &c[if c.len() == 1 { 0 } else { k }];
+                                (0..n)
+                                    .map(|i| match cc[i] {
+                                        Tri::True => ac[i],
+                                        Tri::False => bc[i],
+                                        Tri::Both if ac[i] == bc[i] => ac[i],
+                                        Tri::Both => Tri::Both,
+                                    })
+                                    .collect()
+                            })
+                            .collect(),
+                    ),
+                    _ => return unsupported("select over these operands", span),
+                }
+            }
+            E::Relational { fun, argument } => {
+                let v = self.eval(f, fr, *argument, n)?;
+                let Val::B(c) = &*v else {
+                    return unsupported(format!("{fun:?} on non-booleans"), span);
+                };
+                let fold = |all: bool| -> Vec<Tri> {
+                    (0..n)
+                        .map(|i| {
+                            let mut acc = Tri::from_bool(all);
+                            for col in c {
+                                acc = if all { acc.and(col[i]) } else { acc.or(col[i]) };
+                            }
+                            acc
+                        })
+                        .collect()
+                };
+                match fun {
+                    naga::RelationalFunction::All => Val::B(vec![fold(true)]),
+                    naga::RelationalFunction::Any => Val::B(vec![fold(false)]),
+                    other => {
+                        return unsupported(format!("the relational function {other:?}"), span)
+                    }
+                }
+            }
+            E::Math {
+                fun,
+                arg,
+                arg1,
+                arg2,
+                ..
+            } => {
+                let a = self.eval(f, fr, *arg, n)?;
+                let b = match arg1 {
+                    Some(h) => Some(self.eval(f, fr, *h, n)?),
+                    None => None,
+                };
+                let c = match arg2 {
+                    Some(h) => Some(self.eval(f, fr, *h, n)?),
+                    None => None,
+                };
+                math(*fun, &a, b.as_deref(), c.as_deref(), n, span)?
+            }
+            E::As {
+                expr,
+                kind,
+                convert,
+            } => {
+                let v = self.eval(f, fr, *expr, n)?;
+                if convert.is_none() {
+                    return unsupported("bitcast", span);
+                }
+                cast(&v, *kind, span)?
+            }
+            E::CallResult(_) => return unsupported("a call result used before its call", span),
+            other => return unsupported(format!("the expression {}", expr_name(other)), span),
+        };
+        Ok(Rc::new(v))
+    }
+
+    /// WGSL lets an implementation reassociate chains of + and − and of × and ÷ (§"Reassociation
+    /// and Fusion"): where `h` heads such a chain of three or more leaves, its value becomes the
+    /// hull of the source-order value and the scalar's bound for any order.
+    fn reassociated<R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<R>,
+        h: Handle<naga::Expression>,
+        v: Val<R>,
+        n: usize,
+    ) -> Res<Val<R>> {
+        let Val::F(cols) = v else { return Ok(v) };
+        let E::Binary { op, .. } = f.expressions[h] else {
+            return Ok(Val::F(cols));
+        };
+        let sum = matches!(op, Bo::Add | Bo::Subtract);
+        if !sum && !matches!(op, Bo::Multiply | Bo::Divide) {
+            return Ok(Val::F(cols));
+        }
+        let mut leaves = Vec::new();
+        chain_leaves(f, h, false, sum, &mut leaves);
+        if leaves.len() < 3 {
+            return Ok(Val::F(cols));
+        }
+        let mut vals = Vec::with_capacity(leaves.len());
+        for (l, _) in &leaves {
+            match &*self.eval(f, fr, *l, n)? {
+                Val::F(c) => vals.push(c.clone()),
+                _ => return Ok(Val::F(cols)),
+            }
+        }
+        let flags: Vec<bool> = leaves.iter().map(|l| l.1).collect();
+        let mut out = cols;
+        let mut buf = vec![R::zero(); vals.len()];
+        for (k, col_k) in out.iter_mut().enumerate() {
+            for i in 0..n {
+                for (j, v) in vals.iter().enumerate() {
+                    buf[j] = col(v, k)[i];
+                }
+                let any = if sum {
+                    R::reassociated_sum(&buf, &flags)
+                } else {
+                    R::reassociated_product(&buf, &flags)
+                };
+                match any {
+                    Some(x) => col_k[i] = col_k[i].hull(x),
+                    None => return Ok(Val::F(out)),
+                }
+            }
+        }
+        Ok(Val::F(out))
+    }
+
+    fn eval_const(&self, h: Handle<naga::Expression>, span: Option<u32>) -> Res<ConstVal> {
+        let ge = &self.module.global_expressions;
+        Ok(match &ge[h] {
+            E::Literal(l) => literal(l, span)?,
+            E::Constant(c) => self.eval_const(self.module.constants[*c].init, span)?,
+            E::Compose { components, .. } => {
+                let mut out: Option<ConstVal> = None;
+                for c in components {
+                    let v = self.eval_const(*c, span)?;
+                    out = Some(match (out, v) {
+                        (None, v) => v,
+                        (Some(ConstVal::F(mut a)), ConstVal::F(b)) => {
+                            a.extend(b);
+                            ConstVal::F(a)
+                        }
+                        (Some(ConstVal::I(mut a, s)), ConstVal::I(b, _)) => {
+                            a.extend(b);
+                            ConstVal::I(a, s)
+                        }
+                        (Some(ConstVal::B(mut a)), ConstVal::B(b)) => {
+                            a.extend(b);
+                            ConstVal::B(a)
+                        }
+                        _ => return unsupported("a mixed constant composite", span),
+                    });
+                }
+                out.unwrap()
+            }
+            E::Splat { size, value } => match self.eval_const(*value, span)? {
+                ConstVal::F(v) => ConstVal::F(vec![v[0]; *size as usize]),
+                ConstVal::I(v, s) => ConstVal::I(vec![v[0]; *size as usize], s),
+                ConstVal::B(v) => ConstVal::B(vec![v[0]; *size as usize]),
+            },
+            E::ZeroValue(ty) => match &self.module.types[*ty].inner {
+                TypeInner::Scalar(s) => zero_const(s.kind, 1),
+                TypeInner::Vector { size, scalar } => zero_const(scalar.kind, *size as usize),
+                other => return unsupported(format!("a zero constant of type {other:?}"), span),
+            },
+            other => {
+                return unsupported(
+                    format!("the constant expression {}", expr_name(other)),
+                    span,
+                )
+            }
+        })
+    }
+}
+
+/// Most leaves a reassociation chain is followed to; deeper sub-chains count as one leaf.
+const MAX_CHAIN: usize = 16;
+
+/// The leaves of the +/− chain (or ×/÷ chain) headed by `h`, with their sign (or inversion).
+fn chain_leaves(
+    f: &Function,
+    h: Handle<naga::Expression>,
+    flip: bool,
+    sum: bool,
+    out: &mut Vec<(Handle<naga::Expression>, bool)>,
+) {
+    let e = &f.expressions[h];
+    let room = out.len() + 2 <= MAX_CHAIN;
+    match *e {
+        E::Binary { op, left, right } if room => match (sum, op) {
+            (true, Bo::Add) | (false, Bo::Multiply) => {
+                chain_leaves(f, left, flip, sum, out);
+                chain_leaves(f, right, flip, sum, out);
+            }
+            (true, Bo::Subtract) | (false, Bo::Divide) => {
+                chain_leaves(f, left, flip, sum, out);
+                chain_leaves(f, right, !flip, sum, out);
+            }
+            _ => out.push((h, flip)),
+        },
+        _ => out.push((h, flip)),
+    }
+}
+
+fn zero_const(kind: ScalarKind, k: usize) -> ConstVal {
+    match kind {
+        ScalarKind::Sint => ConstVal::I(vec![0; k], true),
+        ScalarKind::Uint => ConstVal::I(vec![0; k], false),
+        ScalarKind::Bool => ConstVal::B(vec![false; k]),
+        _ => ConstVal::F(vec![0.0; k]),
+    }
+}
+
+fn literal(l: &Literal, span: Option<u32>) -> Res<ConstVal> {
+    Ok(match *l {
+        Literal::F32(x) => ConstVal::F(vec![x]),
+        // A concrete f32 context rounds an abstract float to the nearest f32.
+        Literal::AbstractFloat(x) => ConstVal::F(vec![x as f32]),
+        Literal::I32(x) => ConstVal::I(vec![x as i64], true),
+        Literal::U32(x) => ConstVal::I(vec![x as i64], false),
+        Literal::AbstractInt(x) => ConstVal::I(vec![x], true),
+        Literal::Bool(b) => ConstVal::B(vec![b]),
+        other => return unsupported(format!("the literal {other:?}"), span),
+    })
+}
+
+fn const_to_val<R: Real>(c: ConstVal, n: usize) -> Val<R> {
+    match c {
+        ConstVal::F(v) => Val::F(v.iter().map(|&x| vec![R::wgsl_literal(x); n]).collect()),
+        ConstVal::I(v, s) => Val::I(v.iter().map(|&x| vec![x; n]).collect(), s),
+        ConstVal::B(v) => Val::B(v.iter().map(|&x| vec![Tri::from_bool(x); n]).collect()),
+    }
+}
+
+fn concat<R: Real>(a: Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val<R>> {
+    Ok(match (a, b) {
+        (Val::F(mut a), Val::F(b)) => {
+            a.extend(b.iter().cloned());
+            Val::F(a)
+        }
+        (Val::I(mut a, s), Val::I(b, _)) => {
+            a.extend(b.iter().cloned());
+            Val::I(a, s)
+        }
+        (Val::B(mut a), Val::B(b)) => {
+            a.extend(b.iter().cloned());
+            Val::B(a)
+        }
+        _ => return unsupported("a composite of mixed kinds", span),
+    })
+}
+
+fn set_component<R: Real>(whole: &mut Val<R>, c: usize, part: Val<R>) {
+    match (whole, part) {
+        (Val::F(w), Val::F(mut p)) => w[c] = p.remove(0),
+        (Val::I(w, _), Val::I(mut p, _)) => w[c] = p.remove(0),
+        (Val::B(w), Val::B(mut p)) => w[c] = p.remove(0),
+        _ => {}
+    }
+}
+
+fn wrap(x: i64, signed: bool) -> i64 {
+    if signed {
+        x as i32 as i64
+    } else {
+        x as u32 as i64
+    }
+}
+
+fn map_cols<R: Real>(c: &[Vec<R>], f: impl Fn(R) -> R) -> Vec<Vec<R>> {
+    c.iter()
+        .map(|col| col.iter().map(|&x| f(x)).collect())
+        .collect()
+}
+
+/// Component k of a value that may be a scalar broadcast against a vector.
+fn col<T>(c: &[Vec<T>], k: usize) -> &Vec<T> {
+    &c[if c.len() == 1 { 0 } else { k }]
+}
+
+fn zip_cols<T: Copy, U>(a: &[Vec<T>], b: &[Vec<T>], f: impl Fn(T, T) -> U) -> Vec<Vec<U>> {
+    let k = a.len().max(b.len());
+    (0..k)
+        .map(|i| {
+            col(a, i)
+                .iter()
+                .zip(col(b, i))
+                .map(|(&x, &y)| f(x, y))
+                .collect()
+        })
+        .collect()
+}
+
+fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val<R>> {
+    Ok(match (a, b) {
+        (Val::F(a), Val::F(b)) => match op {
+            Bo::Add => Val::F(zip_cols(a, b, |x, y| x + y)),
+            Bo::Subtract => Val::F(zip_cols(a, b, |x, y| x - y)),
+            Bo::Multiply => Val::F(zip_cols(a, b, |x, y| x * y)),
+            Bo::Divide => Val::F(zip_cols(a, b, |x, y| x / y)),
+            Bo::Less => Val::B(zip_cols(a, b, |x, y| x.lt(y))),
+            Bo::LessEqual => Val::B(zip_cols(a, b, |x, y| x.le(y))),
+            Bo::Greater => Val::B(zip_cols(a, b, |x, y| x.gt(y))),
+            Bo::GreaterEqual => Val::B(zip_cols(a, b, |x, y| x.ge(y))),
+            Bo::Equal => Val::B(zip_cols(a, b, |x, y| x.eq(y))),
+            Bo::NotEqual => Val::B(zip_cols(a, b, |x, y| x.ne(y))),
+            _ => return unsupported(format!("the float operator {op:?}"), span),
+        },
+        (Val::I(a, s), Val::I(b, _)) => {
+            let s = *s;
+            let ar = |f: fn(i64, i64) -> i64| Val::I(zip_cols(a, b, |x, y| wrap(f(x, y), s)), s);
+            match op {
+                Bo::Add => ar(|x, y| x + y),
+                Bo::Subtract => ar(|x, y| x - y),
+                Bo::Multiply => ar(|x, y| x.wrapping_mul(y)),
+                // WGSL: integer division by zero yields the dividend.
+                Bo::Divide => ar(|x, y| if y == 0 { x } else { x / y }),
+                Bo::Modulo => ar(|x, y| if y == 0 { 0 } else { x % y }),
+                Bo::And => ar(|x, y| x & y),
+                Bo::InclusiveOr => ar(|x, y| x | y),
+                Bo::ExclusiveOr => ar(|x, y| x ^ y),
+                Bo::ShiftLeft => ar(|x, y| x << (y & 31)),
+                Bo::ShiftRight => ar(|x, y| x >> (y & 31)),
+                Bo::Less => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x < y))),
+                Bo::LessEqual => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x <= y))),
+                Bo::Greater => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x > y))),
+                Bo::GreaterEqual => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x >= y))),
+                Bo::Equal => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x == y))),
+                Bo::NotEqual => Val::B(zip_cols(a, b, |x, y| Tri::from_bool(x != y))),
+                _ => return unsupported(format!("the integer operator {op:?}"), span),
+            }
+        }
+        (Val::B(a), Val::B(b)) => match op {
+            Bo::LogicalAnd | Bo::And => Val::B(zip_cols(a, b, |x, y| x.and(y))),
+            Bo::LogicalOr | Bo::InclusiveOr => Val::B(zip_cols(a, b, |x, y| x.or(y))),
+            Bo::Equal => Val::B(zip_cols(a, b, |x, y| x.xor(y).not())),
+            Bo::NotEqual | Bo::ExclusiveOr => Val::B(zip_cols(a, b, |x, y| x.xor(y))),
+            _ => return unsupported(format!("the boolean operator {op:?}"), span),
+        },
+        _ => {
+            return unsupported(
+                format!("the operator {op:?} on mixed kinds (matrices?)"),
+                span,
+            )
+        }
+    })
+}
+
+fn floats<R>(v: &Val<R>, span: Option<u32>) -> Res<&Vec<Vec<R>>> {
+    match v {
+        Val::F(c) => Ok(c),
+        _ => unsupported("a float built-in on a non-float value", span),
+    }
+}
+
+/// Per lane: the vector's components as a slice.
+fn lanes_dot<R: Real>(a: &[Vec<R>], b: &[Vec<R>], n: usize) -> Vec<R> {
+    let k = a.len();
+    let mut xs = vec![R::zero(); k];
+    let mut ys = vec![R::zero(); k];
+    (0..n)
+        .map(|i| {
+            for j in 0..k {
+                xs[j] = a[j][i];
+                ys[j] = b[j][i];
+            }
+            R::dot(&xs, &ys)
+        })
+        .collect()
+}
+
+fn math<R: Real>(
+    fun: Mf,
+    a: &Val<R>,
+    b: Option<&Val<R>>,
+    c: Option<&Val<R>>,
+    n: usize,
+    span: Option<u32>,
+) -> Res<Val<R>> {
+    // Integer min/max/clamp/abs: exact.
+    if let Val::I(ai, s) = a {
+        let s = *s;
+        let bi = match b {
+            Some(Val::I(x, _)) => Some(x),
+            _ => None,
+        };
+        let ci = match c {
+            Some(Val::I(x, _)) => Some(x),
+            _ => None,
+        };
+        return Ok(match (fun, bi, ci) {
+            (Mf::Abs, _, _) => Val::I(
+                ai.iter()
+                    .map(|c| c.iter().map(|x| x.abs()).collect())
+                    .collect(),
+                s,
+            ),
+            (Mf::Min, Some(b), _) => Val::I(zip_cols(ai, b, i64::min), s),
+            (Mf::Max, Some(b), _) => Val::I(zip_cols(ai, b, i64::max), s),
+            (Mf::Clamp, Some(b), Some(c)) => {
+                let lo = zip_cols(ai, b, i64::max);
+                Val::I(zip_cols(&lo, c, i64::min), s)
+            }
+            _ => return unsupported(format!("the integer built-in {fun:?}"), span),
+        });
+    }
+    let a = floats(a, span)?;
+    let b = match b {
+        Some(v) => Some(floats(v, span)?),
+        None => None,
+    };
+    let c = match c {
+        Some(v) => Some(floats(v, span)?),
+        None => None,
+    };
+    let un = |f: fn(R) -> R| Val::F(map_cols(a, f));
+    let need = |x: Option<&Vec<Vec<R>>>| -> Res<Vec<Vec<R>>> {
+        x.cloned().map_or_else(
+            || unsupported(format!("{fun:?} without its operands"), span),
+            Ok,
+        )
+    };
+    Ok(match fun {
+        Mf::Abs => un(R::abs),
+        Mf::Sqrt => un(R::sqrt),
+        Mf::InverseSqrt => un(R::inverse_sqrt),
+        Mf::Exp => un(R::exp),
+        Mf::Exp2 => un(R::exp2),
+        Mf::Log => un(R::ln),
+        Mf::Log2 => un(R::log2),
+        Mf::Sin => un(R::sin),
+        Mf::Cos => un(R::cos),
+        Mf::Tan => un(R::tan),
+        Mf::Acos => un(R::acos),
+        Mf::Asin => un(R::asin),
+        Mf::Atan => un(R::atan),
+        Mf::Floor => un(R::floor),
+        Mf::Ceil => un(R::ceil),
+        Mf::Round => un(R::round),
+        Mf::Trunc => un(R::trunc),
+        Mf::Fract => un(|x| x - x.floor()),
+        Mf::Saturate => un(R::saturate),
+        Mf::Sign => un(|x| {
+            R::select(
+                x.gt(R::zero()),
+                R::one(),
+                R::select(x.lt(R::zero()), -R::one(), R::zero()),
+            )
+        }),
+        Mf::Radians => un(|x| x * R::wgsl_literal(std::f32::consts::PI / 180.0)),
+        Mf::Degrees => un(|x| x * R::wgsl_literal(180.0 / std::f32::consts::PI)),
+        Mf::Atan2 => Val::F(zip_cols(a, &need(b)?, R::atan2)),
+        Mf::Pow => Val::F(zip_cols(a, &need(b)?, R::pow)),
+        Mf::Min => Val::F(zip_cols(a, &need(b)?, R::min)),
+        Mf::Max => Val::F(zip_cols(a, &need(b)?, R::max)),
+        Mf::Step => Val::F(zip_cols(a, &need(b)?, |edge, x| {
+            R::select(x.ge(edge), R::one(), R::zero())
+        })),
+        Mf::Clamp => {
+            let lo = zip_cols(a, &need(b)?, R::max);
+            Val::F(zip_cols(&lo, &need(c)?, R::min))
+        }
+        Mf::Mix => {
+            let b = need(b)?;
+            let c = need(c)?;
+            let k = a.len();
+            Val::F(
+                (0..k)
+                    .map(|j| {
+                        (0..n)
+                            .map(|i| a[j][i].mix(b[j][i], col(&c, j)[i]))
+                            .collect()
+                    })
+                    .collect(),
+            )
+        }
+        Mf::Fma => {
+            // WGSL's fma is inherited from e1 * e2 + e3.
+            let p = zip_cols(a, &need(b)?, |x, y| x * y);
+            Val::F(zip_cols(&p, &need(c)?, |x, y| x + y))
+        }
+        Mf::SmoothStep => {
+            // Inherited from t * t * (3 − 2t), t = clamp((x − low) / (high − low), 0, 1).
+            let b = need(b)?;
+            let c = need(c)?;
+            let k = c.len();
+            Val::F(
+                (0..k)
+                    .map(|j| {
+                        (0..n)
+                            .map(|i| {
+                                let (lo, hi, x) = (col(a, j)[i], col(&b, j)[i], c[j][i]);
+                                let t = ((x - lo) / (hi - lo)).saturate();
+                                t * t * (R::c(3.0) - R::c(2.0) * t)
+                            })
+                            .collect()
+                    })
+                    .collect(),
+            )
+        }
+        Mf::Dot => Val::F(vec![lanes_dot(a, &need(b)?, n)]),
+        Mf::Length => Val::F(vec![lanes_dot(a, a, n).into_iter().map(R::sqrt).collect()]),
+        Mf::Distance => {
+            let d = zip_cols(a, &need(b)?, |x, y| x - y);
+            Val::F(vec![lanes_dot(&d, &d, n)
+                .into_iter()
+                .map(R::sqrt)
+                .collect()])
+        }
+        Mf::Normalize => {
+            let len: Vec<R> = lanes_dot(a, a, n).into_iter().map(R::sqrt).collect();
+            Val::F(
+                a.iter()
+                    .map(|c| c.iter().zip(&len).map(|(&x, &l)| x / l).collect())
+                    .collect(),
+            )
+        }
+        Mf::Cross => {
+            let b = need(b)?;
+            let m = |i: usize, j: usize| -> Vec<R> {
+                (0..n)
+                    .map(|l| a[i][l] * b[j][l] - a[j][l] * b[i][l])
+                    .collect()
+            };
+            Val::F(vec![m(1, 2), m(2, 0), m(0, 1)])
+        }
+        Mf::Reflect => {
+            // e1 − 2 dot(e2, e1) e2
+            let b = need(b)?;
+            let d = lanes_dot(&b, a, n);
+            Val::F(
+                a.iter()
+                    .zip(&b)
+                    .map(|(ac, bc)| (0..n).map(|i| ac[i] - R::c(2.0) * d[i] * bc[i]).collect())
+                    .collect(),
+            )
+        }
+        other => return unsupported(format!("the built-in {other:?}"), span),
+    })
+}
+
+fn cast<R: Real>(v: &Val<R>, kind: ScalarKind, span: Option<u32>) -> Res<Val<R>> {
+    Ok(match (v, kind) {
+        (Val::F(c), ScalarKind::Float) => Val::F(c.clone()),
+        (Val::I(c, _), ScalarKind::Float) => Val::F(
+            c.iter()
+                .map(|col| col.iter().map(|&x| R::c(x as f64)).collect())
+                .collect(),
+        ),
+        (Val::I(c, _), ScalarKind::Sint) => Val::I(
+            c.iter()
+                .map(|col| col.iter().map(|&x| wrap(x, true)).collect())
+                .collect(),
+            true,
+        ),
+        (Val::I(c, _), ScalarKind::Uint) => Val::I(
+            c.iter()
+                .map(|col| col.iter().map(|&x| wrap(x, false)).collect())
+                .collect(),
+            false,
+        ),
+        (Val::B(c), ScalarKind::Float) => Val::F(
+            c.iter()
+                .map(|col| {
+                    col.iter()
+                        .map(|&t| R::select(t, R::one(), R::zero()))
+                        .collect()
+                })
+                .collect(),
+        ),
+        (Val::F(c), ScalarKind::Sint | ScalarKind::Uint) => {
+            let signed = kind == ScalarKind::Sint;
+            let mut out = Vec::new();
+            for col in c {
+                let mut o = Vec::with_capacity(col.len());
+                for &x in col {
+                    let (l, h) = (x.lo().trunc(), x.hi().trunc());
+                    if l != h {
+                        return unsupported(
+                            "a float-to-integer conversion of an ambiguous value",
+                            span,
+                        );
+                    }
+                    let (min, max) = if signed {
+                        (i32::MIN as f64, i32::MAX as f64)
+                    } else {
+                        (0.0, u32::MAX as f64)
+                    };
+                    o.push(l.clamp(min, max) as i64);
+                }
+                out.push(o);
+            }
+            Val::I(out, signed)
+        }
+        (Val::B(c), ScalarKind::Sint | ScalarKind::Uint) => Val::I(
+            c.iter()
+                .map(|col| col.iter().map(|&t| (t == Tri::True) as i64).collect())
+                .collect(),
+            kind == ScalarKind::Sint,
+        ),
+        _ => return unsupported(format!("a conversion to {kind:?}"), span),
+    })
+}
+
+fn expr_name(e: &naga::Expression) -> String {
+    let s = format!("{e:?}");
+    s.split([' ', '(', '{']).next().unwrap_or("?").to_string()
+}
+
+fn stmt_name(s: &naga::Statement) -> String {
+    let t = format!("{s:?}");
+    t.split([' ', '(', '{']).next().unwrap_or("?").to_string()
+}
+
+impl<R: Real> Val<R> {
+    /// The float columns of a result.
+    pub fn into_floats(self) -> Option<Vec<Vec<R>>> {
+        match self {
+            Val::F(c) => Some(c),
+            _ => None,
+        }
+    }
+    pub fn width(&self) -> usize {
+        self.comps()
+    }
+}

@@ -1,0 +1,12 @@
+//! pbrcheck's machinery: the GPU device, shader sources and reflection, the kernel registry, the
+//! naga interpreter, batched dispatch, verdicts, cases and reports.
+
+pub mod cases;
+pub mod check;
+pub mod dispatch;
+pub mod gpu;
+pub mod interp;
+pub mod kernel;
+pub mod report;
+pub mod shader;
+pub mod verdict;

@@ -1,0 +1,122 @@
+//! index.html: opens with no server and no network (inline CSS, no scripts from elsewhere).
+
+use super::failed_verdicts;
+use crate::gpu::AdapterReport;
+use crate::verdict::KernelStats;
+
+pub fn escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:2em;max-width:1200px}\
+table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}\
+th{background:#f3f3f3}td.l,th.l{text-align:left}.pass{color:#060;font-weight:bold}.fail{color:#b00;font-weight:bold}\
+code,pre{background:#f6f6f6;padding:1px 4px}pre{padding:8px;overflow-x:auto}.bar{display:inline-block;height:10px;background:#69c}";
+
+fn pct(a: u64, n: u64) -> String {
+    if n == 0 {
+        "–".into()
+    } else if a == n {
+        format!("{a}")
+    } else {
+        format!("<span class=fail>{a}</span>")
+    }
+}
+
+pub fn check_page(all: &[KernelStats], adapter: &AdapterReport, command: &str) -> String {
+    let pass = all.iter().all(|s| s.pass());
+    let mut h = format!(
+        "<!doctype html><html><head><meta charset=utf-8><title>pbrcheck report</title><style>{STYLE}</style></head><body>\
+<h1>pbrcheck: {}</h1>\
+<p>Adapter <b>{}</b> ({}, driver {} {}), wgpu {}, naga {}. Command: <code>{}</code></p>",
+        if pass { "<span class=pass>all checks pass</span>" } else { "<span class=fail>checks fail</span>" },
+        escape(&adapter.name),
+        escape(&adapter.device_type),
+        escape(&adapter.driver),
+        escape(&adapter.driver_info),
+        adapter.wgpu,
+        adapter.naga,
+        escape(command)
+    );
+    h.push_str(
+        "<p>Per case: <b>conformance</b>, the GPU value is finite and inside the f32 envelope that \
+WGSL's accuracy rules allow for this exact shader; <b>correctness</b>, the shader's mathematics (a tight \
+f64 interval of its IR) overlaps the independent reference's; <b>stability</b>, the envelope is \
+determinate and its relative width within the kernel's budget (2<sup>−11</sup>: one f16 step); \
+<b>accuracy</b>, the GPU's distance in f32 ULPs from the reference's f64 value.</p>",
+    );
+    h.push_str("<table><tr><th class=l>kernel</th><th>cases</th><th>conformance</th><th>correctness</th><th>stability</th><th>NaN/Inf</th><th>indeterminate</th><th>ULP max</th><th>ULP median</th><th>width max</th><th>width median</th><th class=l>verdict</th></tr>");
+    for s in all {
+        h.push_str(&format!(
+            "<tr><td class=l><a href=\"#{k}\">{k}</a></td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td class=l>{}</td></tr>",
+            s.cases,
+            pct(s.conformance, s.cases),
+            pct(s.correctness, s.cases),
+            pct(s.stability, s.cases),
+            s.nonfinite,
+            s.indeterminate,
+            super::fmt_ulp(s.ulp_max),
+            super::fmt_ulp(s.ulp_median),
+            super::fmt_width(s.width_max),
+            super::fmt_width(s.width_median),
+            if s.pass() { "<span class=pass>PASS</span>" } else { "<span class=fail>FAIL</span>" },
+            k = escape(&s.kernel),
+        ));
+    }
+    h.push_str("</table>");
+    let approx: Vec<&KernelStats> = all.iter().filter(|s| s.approximation.is_some()).collect();
+    if !approx.is_empty() {
+        h.push_str("<h2>What approximations cost</h2><table><tr><th class=l>approximation</th><th class=l>of</th><th>rel. error max</th><th>p95</th><th>median</th></tr>");
+        for s in approx {
+            let a = s.approximation.as_ref().unwrap();
+            h.push_str(&format!(
+                "<tr><td class=l>{}</td><td class=l>{}</td><td>{:.2e}</td><td>{:.2e}</td><td>{:.2e}</td></tr>",
+                escape(&s.kernel),
+                escape(&a.exact),
+                a.rel_error_max,
+                a.rel_error_p95,
+                a.rel_error_median
+            ));
+        }
+        h.push_str("</table>");
+    }
+    for s in all {
+        h.push_str(&format!(
+            "<h2 id=\"{k}\">{k}</h2><p><code>{}</code><br>Documented domain: {}. Budget: relative envelope width ≤ {:.1e}.</p>",
+            escape(&s.signature),
+            escape(&s.domain),
+            s.budget,
+            k = escape(&s.kernel)
+        ));
+        if let Some(w) = &s.worst {
+            h.push_str(&format!(
+                "<p>Worst case ({}), arguments {:?}: GPU {:?}; envelope {:?}; shader mathematics {:?}; reference {:?}. Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
+                failed_verdicts(&w.verdict),
+                w.args,
+                w.gpu,
+                w.envelope,
+                w.math,
+                w.reference,
+                k = escape(&s.kernel)
+            ));
+        }
+        if !s.failures.is_empty() {
+            h.push_str("<table><tr><th class=l>failing case arguments</th><th class=l>GPU</th><th class=l>envelope</th><th class=l>verdicts</th></tr>");
+            for f in &s.failures {
+                h.push_str(&format!(
+                    "<tr><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{}</td></tr>",
+                    f.args,
+                    f.gpu,
+                    f.envelope,
+                    failed_verdicts(&f.verdict)
+                ));
+            }
+            h.push_str("</table>");
+        }
+    }
+    h.push_str("</body></html>\n");
+    h
+}

@@ -1,0 +1,299 @@
+//! Shader sources: composing files, parsing and validating with naga, reflecting a function's
+//! signature, and generating the compute wrapper from that reflection (no hand-written glue).
+
+use naga::{Handle, Module, ScalarKind, TypeInner};
+use std::path::{Path, PathBuf};
+
+/// The shipped shading library, embedded so the binary works from any directory.
+pub const SHIPPED: &[(&str, &str)] = &[
+    (
+        "shaders/common.wgsl",
+        include_str!("../../shaders/common.wgsl"),
+    ),
+    ("shaders/brdf.wgsl", include_str!("../../shaders/brdf.wgsl")),
+];
+
+pub fn shipped_text(name: &str) -> &'static str {
+    SHIPPED
+        .iter()
+        .find(|(p, _)| p.ends_with(name))
+        .map(|(_, t)| *t)
+        .unwrap_or_else(|| panic!("no shipped shader {name}"))
+}
+
+/// Workgroup size of the generated wrapper.
+pub const WRAPPER_WORKGROUP: u32 = 64;
+
+/// Several files concatenated into one WGSL module, remembering where each came from.
+#[derive(Clone, Debug)]
+pub struct Source {
+    pub text: String,
+    segments: Vec<(PathBuf, usize, usize)>,
+}
+
+/// Where an offset of the composed text lies in its file.
+#[derive(Clone, Debug)]
+pub struct Location {
+    pub file: PathBuf,
+    pub line: usize,
+    pub column: usize,
+}
+
+impl std::fmt::Display for Location {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file.display(), self.line, self.column)
+    }
+}
+
+impl Source {
+    pub fn new() -> Self {
+        Source {
+            text: String::new(),
+            segments: vec![],
+        }
+    }
+    pub fn push(&mut self, file: impl Into<PathBuf>, text: &str) {
+        let start = self.text.len();
+        self.text.push_str(text);
+        if !text.ends_with('\n') {
+            self.text.push('\n');
+        }
+        self.segments.push((file.into(), start, self.text.len()));
+    }
+    /// The shipped library: common.wgsl and brdf.wgsl.
+    pub fn shipped() -> Self {
+        let mut s = Source::new();
+        for (p, t) in SHIPPED {
+            s.push(*p, t);
+        }
+        s
+    }
+    /// A user's files, read from disk, after the shipped common.wgsl only when `with_common`.
+    pub fn from_files(paths: &[PathBuf]) -> Result<Self, String> {
+        let mut s = Source::new();
+        for p in paths {
+            let t = std::fs::read_to_string(p)
+                .map_err(|e| format!("{}: cannot read: {e}", p.display()))?;
+            s.push(p.clone(), &t);
+        }
+        Ok(s)
+    }
+    pub fn locate(&self, offset: usize) -> Location {
+        for (file, start, end) in &self.segments {
+            if offset >= *start && offset < *end {
+                let before = &self.text[*start..offset];
+                let line = before.matches('\n').count() + 1;
+                let column =
+                    offset - before.rfind('\n').map(|p| start + p + 1).unwrap_or(*start) + 1;
+                return Location {
+                    file: file.clone(),
+                    line,
+                    column,
+                };
+            }
+        }
+        Location {
+            file: Path::new("<generated>").into(),
+            line: 0,
+            column: 0,
+        }
+    }
+}
+
+impl Default for Source {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A parsed, validated module with its source.
+pub struct Program {
+    pub source: Source,
+    pub module: Module,
+    pub info: naga::valid::ModuleInfo,
+}
+
+/// A shader that does not parse or validate, with naga's diagnostic at file:line:column.
+#[derive(Debug)]
+pub struct ShaderError {
+    pub message: String,
+}
+
+impl std::fmt::Display for ShaderError {
+    fn fmt(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+        write!(f, "{}", self.message)
+    }
+}
+
+impl Program {
+    pub fn compile(source: Source) -> Result<Program, ShaderError> {
+        let module = naga::front::wgsl::parse_str(&source.text).map_err(|e| {
+            let at = e
+                .location(&source.text)
+                .map(|l| source.locate(l.offset as usize).to_string())
+                .unwrap_or_else(|| "<unknown>".into());
+            ShaderError {
+                message: format!("{at}: error: {}", e.message()),
+            }
+        })?;
+        let mut v = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        );
+        let info = v.validate(&module).map_err(|e| {
+            let at = e
+                .spans()
+                .next()
+                .and_then(|(sp, _)| sp.to_range())
+                .map(|r| source.locate(r.start).to_string())
+                .unwrap_or_else(|| "<unknown>".into());
+            ShaderError {
+                message: format!("{at}: error: {}", e.as_inner()),
+            }
+        })?;
+        Ok(Program {
+            source,
+            module,
+            info,
+        })
+    }
+
+    pub fn function(&self, name: &str) -> Option<Handle<naga::Function>> {
+        self.module
+            .functions
+            .iter()
+            .find(|(_, f)| f.name.as_deref() == Some(name))
+            .map(|(h, _)| h)
+    }
+
+    /// A module-scope f32 constant's value.
+    pub fn constant_f32(&self, name: &str) -> Option<f32> {
+        let (_, c) = self
+            .module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(name))?;
+        match self.module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::F32(x)) => Some(x),
+            naga::Expression::Literal(naga::Literal::AbstractFloat(x)) => Some(x as f32),
+            _ => None,
+        }
+    }
+
+    /// The reflected signature of a function: parameter names and types, and the result type.
+    pub fn reflect(&self, name: &str) -> Option<Reflected> {
+        let h = self.function(name)?;
+        let f = &self.module.functions[h];
+        let ty = |t: Handle<naga::Type>| Ty::of(&self.module.types[t].inner);
+        Some(Reflected {
+            handle: h,
+            params: f
+                .arguments
+                .iter()
+                .map(|a| (a.name.clone().unwrap_or_default(), ty(a.ty)))
+                .collect(),
+            result: f.result.as_ref().map(|r| ty(r.ty)),
+        })
+    }
+
+    /// Where a byte offset of the composed text is.
+    pub fn locate(&self, offset: u32) -> Location {
+        self.source.locate(offset as usize)
+    }
+}
+
+/// The WGSL types a kernel argument or result may have.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ty {
+    F32,
+    Vec3,
+    /// Anything else, named as WGSL writes it.
+    Other,
+}
+
+impl Ty {
+    fn of(t: &TypeInner) -> Ty {
+        match t {
+            TypeInner::Scalar(s) if s.kind == ScalarKind::Float && s.width == 4 => Ty::F32,
+            TypeInner::Vector { size, scalar }
+                if *size == naga::VectorSize::Tri
+                    && scalar.kind == ScalarKind::Float
+                    && scalar.width == 4 =>
+            {
+                Ty::Vec3
+            }
+            _ => Ty::Other,
+        }
+    }
+    pub fn width(self) -> usize {
+        match self {
+            Ty::F32 => 1,
+            Ty::Vec3 => 3,
+            Ty::Other => 0,
+        }
+    }
+    pub fn wgsl(self) -> &'static str {
+        match self {
+            Ty::F32 => "f32",
+            Ty::Vec3 => "vec3<f32>",
+            Ty::Other => "?",
+        }
+    }
+}
+
+pub struct Reflected {
+    pub handle: Handle<naga::Function>,
+    pub params: Vec<(String, Ty)>,
+    pub result: Option<Ty>,
+}
+
+impl Reflected {
+    pub fn in_stride(&self) -> usize {
+        self.params.iter().map(|p| p.1.width()).sum()
+    }
+    pub fn out_stride(&self) -> usize {
+        self.result.map(Ty::width).unwrap_or(0)
+    }
+
+    /// The compute entry point that unpacks one case from `pbrcheck_in`, calls the function and
+    /// stores its result into `pbrcheck_out`: generated from the reflected parameter list.
+    pub fn wrapper(&self, name: &str) -> String {
+        let stride = self.in_stride();
+        let mut args = Vec::new();
+        let mut k = 0;
+        for (_, t) in &self.params {
+            let at = |k: usize| format!("pbrcheck_in[b + {k}u]");
+            match t {
+                Ty::F32 => args.push(at(k)),
+                Ty::Vec3 => args.push(format!(
+                    "vec3<f32>({}, {}, {})",
+                    at(k),
+                    at(k + 1),
+                    at(k + 2)
+                )),
+                Ty::Other => {}
+            }
+            k += t.width();
+        }
+        let stores = match self.result {
+            Some(Ty::Vec3) => (0..3)
+                .map(|c| format!("    pbrcheck_out[i * 3u + {c}u] = r[{c}];\n"))
+                .collect::<String>(),
+            _ => "    pbrcheck_out[i] = r;\n".to_string(),
+        };
+        format!(
+            "\n// ---- generated by pbrcheck from the reflection of {name}\n\
+             @group(0) @binding(0) var<storage, read> pbrcheck_in: array<f32>;\n\
+             @group(0) @binding(1) var<storage, read_write> pbrcheck_out: array<f32>;\n\
+             @group(0) @binding(2) var<uniform> pbrcheck_count: vec4<u32>;\n\
+             @compute @workgroup_size({WRAPPER_WORKGROUP})\n\
+             fn pbrcheck_main(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) nwg: vec3<u32>) {{\n\
+             \x20   let i = gid.x + gid.y * nwg.x * {WRAPPER_WORKGROUP}u;\n\
+             \x20   if (i >= pbrcheck_count.x) {{ return; }}\n\
+             \x20   let b = i * {stride}u;\n\
+             \x20   let r = {name}({});\n\
+             {stores}}}\n",
+            args.join(", "),
+        )
+    }
+}

@@ -1,0 +1,247 @@
+//! Per-case verdicts and their statistics (DESIGN.md, "The verdict").
+
+use cpu_ref::real::ulp_f32;
+use cpu_ref::{Envelope, Interval};
+use serde::Serialize;
+
+/// The four verdicts of one case, over all result components.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Verdict {
+    /// The GPU value is finite and inside the f32 envelope of the WGSL.
+    pub conformance: bool,
+    /// The WGSL's mathematics (tight interval) overlaps the reference's.
+    pub correctness: bool,
+    /// The envelope is determinate and within the kernel's budget.
+    pub stability: bool,
+    pub indeterminate: bool,
+    pub nonfinite: bool,
+    /// ULP distance of the GPU value from the reference's f64 value (the worst component).
+    pub ulp: f64,
+    /// Relative width of the envelope (the worst component).
+    pub width: f64,
+}
+
+impl Verdict {
+    pub fn pass(&self) -> bool {
+        self.conformance && self.correctness && self.stability
+    }
+    /// 2: the GPU or the mathematics is wrong; 1: unstable only; 0: passes.
+    pub fn severity(&self) -> u8 {
+        if !(self.conformance && self.correctness) {
+            2
+        } else if !self.stability {
+            1
+        } else {
+            0
+        }
+    }
+    /// Whether this verdict is worse than `o`: more severe, then a larger ULP error.
+    pub fn worse_than(&self, o: &Verdict) -> bool {
+        self.severity() > o.severity() || (self.severity() == o.severity() && self.ulp > o.ulp)
+    }
+}
+
+/// The absolute width below which an envelope cannot change a stored pixel: the spacing of f16's
+/// subnormals, 2⁻²⁴, at an exposure where 1.0 is scene white (an HDR target stores f16).
+pub const F16_SUBNORMAL_SPACING: f64 = 1.0 / 16_777_216.0;
+
+/// Width of an envelope relative to its magnitude: 0 for a single value, ∞ when indeterminate.
+/// An envelope narrower than [`F16_SUBNORMAL_SPACING`] counts as 0: f16 cannot tell its ends apart.
+pub fn relative_width(e: Envelope) -> f64 {
+    if !(e.lo.is_finite() && e.hi.is_finite()) {
+        return f64::INFINITY;
+    }
+    if e.hi - e.lo <= F16_SUBNORMAL_SPACING {
+        return 0.0;
+    }
+    (e.hi - e.lo) / e.lo.abs().max(e.hi.abs())
+}
+
+pub fn judge(
+    gpu: &[f32],
+    envelope: &[Envelope],
+    math: &[Interval],
+    reference: &[Interval],
+    budget: f64,
+) -> Verdict {
+    let mut v = Verdict {
+        conformance: true,
+        correctness: true,
+        stability: true,
+        indeterminate: false,
+        nonfinite: false,
+        ulp: 0.0,
+        width: 0.0,
+    };
+    for c in 0..gpu.len() {
+        let g = gpu[c] as f64;
+        let e = envelope[c];
+        let indet = !(e.lo.is_finite() && e.hi.is_finite());
+        v.indeterminate |= indet;
+        v.nonfinite |= !g.is_finite();
+        v.conformance &= g.is_finite() && !indet && e.lo <= g && g <= e.hi;
+        let (m, r) = (math[c], reference[c]);
+        let determinate = |i: Interval| i.lo.is_finite() && i.hi.is_finite();
+        v.correctness &= determinate(m) && determinate(r) && m.lo <= r.hi && r.lo <= m.hi;
+        let w = relative_width(e);
+        v.width = v.width.max(w);
+        v.stability &= !indet && w <= budget;
+        let exact = 0.5 * (r.lo + r.hi);
+        let ulp = if g.is_finite() && exact.is_finite() {
+            (g - exact).abs() / ulp_f32(exact)
+        } else {
+            f64::INFINITY
+        };
+        v.ulp = v.ulp.max(ulp);
+    }
+    v
+}
+
+/// One case as reports show it.
+#[derive(Clone, Debug, Serialize)]
+pub struct CaseRecord {
+    pub args: Vec<f32>,
+    pub gpu: Vec<f32>,
+    pub envelope: Vec<(f64, f64)>,
+    pub math: Vec<(f64, f64)>,
+    pub reference: Vec<(f64, f64)>,
+    pub verdict: Verdict,
+}
+
+/// Statistics of one kernel over all its cases.
+#[derive(Clone, Debug, Serialize, Default)]
+pub struct KernelStats {
+    pub kernel: String,
+    pub signature: String,
+    pub domain: String,
+    pub budget: f64,
+    pub cases: u64,
+    pub conformance: u64,
+    pub correctness: u64,
+    pub stability: u64,
+    pub nonfinite: u64,
+    pub indeterminate: u64,
+    pub ulp_max: f64,
+    pub ulp_median: f64,
+    pub width_max: f64,
+    pub width_median: f64,
+    /// The worst case: the first failure if there is one, else the largest ULP error.
+    pub worst: Option<CaseRecord>,
+    /// The first few failing cases.
+    pub failures: Vec<CaseRecord>,
+    /// For an approximation: its relative distance from the exact kernel (max, median).
+    pub approximation: Option<ApproxCost>,
+    #[serde(skip)]
+    ulps: Vec<f32>,
+    #[serde(skip)]
+    widths: Vec<f32>,
+}
+
+#[derive(Clone, Debug, Serialize)]
+pub struct ApproxCost {
+    pub exact: String,
+    pub rel_error_max: f64,
+    pub rel_error_median: f64,
+    pub rel_error_p95: f64,
+}
+
+pub const KEEP_FAILURES: usize = 8;
+
+impl KernelStats {
+    pub fn new(kernel: &str, signature: String, domain: &str, budget: f64) -> Self {
+        KernelStats {
+            kernel: kernel.into(),
+            signature,
+            domain: domain.into(),
+            budget,
+            ..Default::default()
+        }
+    }
+    pub fn add(&mut self, rec: impl FnOnce() -> CaseRecord, v: &Verdict) {
+        self.cases += 1;
+        self.conformance += v.conformance as u64;
+        self.correctness += v.correctness as u64;
+        self.stability += v.stability as u64;
+        self.nonfinite += v.nonfinite as u64;
+        self.indeterminate += v.indeterminate as u64;
+        self.ulps.push(v.ulp as f32);
+        self.widths.push(v.width as f32);
+        let worse = match &self.worst {
+            None => true,
+            Some(w) => v.worse_than(&w.verdict),
+        };
+        let same = self
+            .failures
+            .iter()
+            .filter(|f| f.verdict.severity() == v.severity())
+            .count();
+        let keep_failure = !v.pass() && same < KEEP_FAILURES;
+        if worse || keep_failure {
+            let r = rec();
+            if keep_failure {
+                self.failures.push(r.clone());
+            }
+            if worse {
+                self.worst = Some(r);
+            }
+        }
+    }
+    /// Close the statistics (medians).
+    pub fn finish(&mut self) {
+        let med = |v: &mut Vec<f32>| -> f64 {
+            if v.is_empty() {
+                return 0.0;
+            }
+            let k = v.len() / 2;
+            v.select_nth_unstable_by(k, |a, b| a.total_cmp(b));
+            v[k] as f64
+        };
+        self.ulp_median = med(&mut self.ulps);
+        self.width_median = med(&mut self.widths);
+        self.ulp_max = self.ulps.iter().cloned().fold(0.0, f32::max) as f64;
+        self.width_max = self.widths.iter().cloned().fold(0.0, f32::max) as f64;
+        if self.ulps.iter().any(|u| u.is_infinite()) {
+            self.ulp_max = f64::INFINITY;
+        }
+        if self.widths.iter().any(|u| u.is_infinite()) {
+            self.width_max = f64::INFINITY;
+        }
+        self.ulps = vec![];
+        self.widths = vec![];
+    }
+    pub fn pass(&self) -> bool {
+        self.cases > 0
+            && self.conformance == self.cases
+            && self.correctness == self.cases
+            && self.stability == self.cases
+    }
+    pub fn merge(&mut self, mut o: KernelStats) {
+        self.cases += o.cases;
+        self.conformance += o.conformance;
+        self.correctness += o.correctness;
+        self.stability += o.stability;
+        self.nonfinite += o.nonfinite;
+        self.indeterminate += o.indeterminate;
+        self.ulps.append(&mut o.ulps);
+        self.widths.append(&mut o.widths);
+        for f in o.failures {
+            let same = self
+                .failures
+                .iter()
+                .filter(|g| g.verdict.severity() == f.verdict.severity())
+                .count();
+            if same < KEEP_FAILURES {
+                self.failures.push(f);
+            }
+        }
+        if let Some(ow) = o.worst {
+            let replace = match &self.worst {
+                None => true,
+                Some(w) => ow.verdict.worse_than(&w.verdict),
+            };
+            if replace {
+                self.worst = Some(ow);
+            }
+        }
+    }
+}

@@ -1,0 +1,127 @@
+//! `pbrcheck bench`: what checking costs, measured side by side in one run.
+
+use crate::{open_gpu, Failure, GpuArgs};
+use harness::cases;
+use harness::check::{arguments, cpu_side, prepare, run_batch};
+use harness::kernel::find;
+use harness::shader::{Program, Source};
+use harness::verdict::KernelStats;
+use std::time::Instant;
+
+#[derive(clap::Subcommand)]
+pub enum BenchCommand {
+    /// Cases per second for brdf_standard: (a) one dispatch per case, (b) GPU kernel only with
+    /// resident buffers, (c) the CPU side of the verdicts, (d) end to end.
+    Throughput {
+        /// Cases per measurement.
+        #[arg(long, default_value_t = 1 << 18)]
+        cases: usize,
+        /// Repetitions; the median is reported.
+        #[arg(long, default_value_t = 5)]
+        repeat: usize,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(|a, b| a.total_cmp(b));
+    v[v.len() / 2]
+}
+
+pub fn run(c: BenchCommand) -> Result<u8, Failure> {
+    match c {
+        BenchCommand::Throughput {
+            cases: n,
+            repeat,
+            json,
+            gpu,
+        } => throughput(n, repeat.max(1), json, &gpu),
+    }
+}
+
+fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, Failure> {
+    let gpu = open_gpu(ga)?;
+    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
+    let kernel = find("brdf_standard").unwrap();
+    let p = prepare(kernel, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
+    let batch = cases::sample(n, 7);
+    let (kept, args) = arguments(&p.kernel, &batch);
+    let n = kept.len();
+    let stride = p.kernel.in_stride();
+
+    // (a) one dispatch per case, with its upload and read-back
+    let single = 256.min(n);
+    let a: Vec<f64> = (0..repeat)
+        .map(|_| {
+            let t = Instant::now();
+            for i in 0..single {
+                let _ = gpu.run(&p.gpu, &args[i * stride..(i + 1) * stride], 1);
+            }
+            single as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    // (b) kernel only: resident buffers, 4 dispatches per submit, no read-back
+    let resident = gpu.resident(&p.gpu, &args, n);
+    gpu.dispatch_resident(&p.gpu, &resident, 1);
+    let b: Vec<f64> = (0..repeat)
+        .map(|_| {
+            let t = Instant::now();
+            gpu.dispatch_resident(&p.gpu, &resident, 4);
+            4.0 * n as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    // (c) the CPU side: interpreter envelope, interpreter interval, reference interval
+    let c: Vec<f64> = (0..repeat)
+        .map(|_| {
+            let t = Instant::now();
+            let _ = cpu_side(&program, &p.reflected, &p.kernel, &args, n).unwrap();
+            n as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    // (d) end to end: arguments, GPU, CPU, verdicts and statistics
+    let d: Vec<f64> = (0..repeat)
+        .map(|_| {
+            let mut stats = KernelStats::new("brdf_standard", String::new(), "", p.kernel.budget);
+            let t = Instant::now();
+            run_batch(&p, &program, &gpu, &batch, &mut stats).unwrap();
+            n as f64 / t.elapsed().as_secs_f64()
+        })
+        .collect();
+    let (a, b, c, d) = (median(a), median(b), median(c), median(d));
+    let bound = 1.0 / (1.0 / b + 1.0 / c);
+    let adapter = gpu.report();
+    if json {
+        let j = serde_json::json!({
+            "kernel": "brdf_standard",
+            "cases": n,
+            "repeat": repeat,
+            "adapter": adapter,
+            "a_one_dispatch_per_case": a,
+            "b_gpu_kernel_resident": b,
+            "c_cpu_verdicts": c,
+            "d_end_to_end": d,
+            "harmonic_bound_b_c": bound,
+            "d_over_bound": d / bound,
+        });
+        println!("{}", serde_json::to_string_pretty(&j).unwrap());
+    } else {
+        println!(
+            "brdf_standard, {n} cases, median of {repeat}, adapter {} ({})",
+            adapter.name, adapter.driver_info
+        );
+        println!("(a) one dispatch per case        {:>14.0} cases/s", a);
+        println!("(b) GPU kernel, resident buffers {:>14.0} cases/s", b);
+        println!("(c) CPU side of the verdicts     {:>14.0} cases/s", c);
+        println!("(d) end to end, checked          {:>14.0} cases/s", d);
+        println!(
+            "    1/(1/b + 1/c)                {:>14.0} cases/s; d / that = {:.2}",
+            bound,
+            d / bound
+        );
+    }
+    Ok(0)
+}

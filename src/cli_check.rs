@@ -1,0 +1,123 @@
+//! `pbrcheck check`.
+
+use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs, EXIT_FAIL};
+use harness::cases;
+use harness::check::{approximation_cost, prepare, run_batch};
+use harness::kernel::{find, registry, Kernel};
+use harness::report;
+use harness::verdict::KernelStats;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::path::PathBuf;
+
+#[derive(clap::Args)]
+pub struct CheckArgs {
+    /// Check only this kernel (repeatable; default: every kernel the shader defines).
+    #[arg(long = "kernel", value_name = "NAME")]
+    pub kernels: Vec<String>,
+    /// Random cases per kernel, on top of the hard-case catalog.
+    #[arg(long, default_value_t = 10_000_000)]
+    pub cases: usize,
+    /// Seed of the random cases: the same seed gives the same cases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Write index.html, summary.json and junit.xml into this folder.
+    #[arg(long, value_name = "DIR")]
+    pub report: Option<PathBuf>,
+    #[command(flatten)]
+    pub shader: ShaderArgs,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+}
+
+/// Cases per batch (one dispatch, then the CPU verdicts).
+const BATCH: usize = 1 << 16;
+
+pub fn run(a: CheckArgs) -> Result<u8, Failure> {
+    let program = load_program(&a.shader)?;
+    let user_shader = !a.shader.shaders.is_empty();
+    let kernels: Vec<Kernel> = if a.kernels.is_empty() {
+        // With a user's file, the kernels it defines; with the shipped library, all of them.
+        registry()
+            .into_iter()
+            .filter(|k| !user_shader || program.function(k.name).is_some())
+            .collect()
+    } else {
+        let mut v = Vec::new();
+        for n in &a.kernels {
+            v.push(find(n).ok_or_else(|| {
+                let names: Vec<&str> = registry().iter().map(|k| k.name).collect();
+                Failure::usage(format!("no kernel {n:?}; kernels: {}", names.join(", ")))
+            })?);
+        }
+        v
+    };
+    if kernels.is_empty() {
+        let names: Vec<String> = registry().iter().map(|k| k.signature()).collect();
+        return Err(Failure::usage(format!(
+            "the shader defines none of pbrcheck's kernels:\n  {}",
+            names.join("\n  ")
+        )));
+    }
+    let gpu = open_gpu(&a.gpu)?;
+    let adapter = gpu.report();
+    eprintln!(
+        "adapter: {} ({}, {})",
+        adapter.name, adapter.driver, adapter.driver_info
+    );
+    let catalog = cases::catalog();
+    let mut all = Vec::new();
+    for k in kernels {
+        let exact = k.approximates.and_then(find);
+        let mut stats = KernelStats::new(k.name, k.signature(), k.domain.describe, k.budget);
+        let p = prepare(k, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
+        let total = catalog.len() + a.cases;
+        let bar = ProgressBar::new(total as u64);
+        bar.set_style(
+            ProgressStyle::with_template(
+                "{prefix:>24} [{bar:30}] {pos}/{len} cases {per_sec} eta {eta}",
+            )
+            .unwrap()
+            .progress_chars("=> "),
+        );
+        bar.set_prefix(p.kernel.name);
+        run_batch(&p, &program, &gpu, &catalog, &mut stats).map_err(Failure::usage)?;
+        bar.inc(catalog.len() as u64);
+        let mut done = 0;
+        let mut seed = a.seed;
+        while done < a.cases {
+            let n = BATCH.min(a.cases - done);
+            let batch = cases::sample(n, seed);
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            run_batch(&p, &program, &gpu, &batch, &mut stats).map_err(Failure::usage)?;
+            done += n;
+            bar.inc(n as u64);
+        }
+        bar.finish_and_clear();
+        stats.finish();
+        if let Some(e) = exact {
+            stats.approximation = Some(approximation_cost(
+                &p.kernel,
+                &e,
+                &cases::sample(100_000, a.seed),
+            ));
+        }
+        eprintln!("{}", report::table_row(&stats));
+        all.push(stats);
+    }
+    println!("{}", report::table(&all));
+    if let Some(dir) = &a.report {
+        let cmd = std::env::args().collect::<Vec<_>>().join(" ");
+        report::write_check_report(dir, &all, &adapter, &cmd, a.seed).map_err(|e| Failure {
+            code: EXIT_FAIL,
+            message: format!("{}: cannot write the report: {e}", dir.display()),
+        })?;
+        eprintln!("report: {}", dir.join("index.html").display());
+    }
+    Ok(if all.iter().all(|s| s.pass()) {
+        0
+    } else {
+        EXIT_FAIL
+    })
+}

@@ -1,0 +1,182 @@
+//! `pbrcheck eval`: one kernel on the inputs of a CSV file.
+
+use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs};
+use cpu_ref::Envelope;
+use harness::check::{interpret, prepare, reflect};
+use harness::kernel::{find, registry};
+use std::path::PathBuf;
+
+#[derive(Clone, Copy, clap::ValueEnum)]
+pub enum Backend {
+    /// The shader on the GPU, through the generated wrapper.
+    Gpu,
+    /// The shader's IR interpreted on the CPU in f32, with its WGSL f32 envelope as lo/hi columns.
+    Cpu,
+    /// pbrcheck's reference in f64.
+    Ref,
+}
+
+#[derive(clap::Args)]
+pub struct EvalArgs {
+    /// The kernel (see `pbrcheck kernels`).
+    pub kernel: String,
+    #[arg(long, value_enum)]
+    pub backend: Backend,
+    /// CSV whose header names the kernel's parameters (a vector as name.x, name.y, name.z).
+    #[arg(long, value_name = "IN.csv")]
+    pub input: PathBuf,
+    /// Where to write the results (default: standard output). Inputs are repeated, then `out`
+    /// (or out.x, out.y, out.z), and for `--backend cpu` the envelope's `lo` and `hi`.
+    #[arg(long, value_name = "OUT.csv")]
+    pub output: Option<PathBuf>,
+    #[command(flatten)]
+    pub shader: ShaderArgs,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+}
+
+/// Parse IN.csv into rows of arguments in the kernel's parameter order.
+pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, Failure> {
+    let p = path.display();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::usage(format!("{p}: cannot read: {e}")))?;
+    let mut lines = text
+        .lines()
+        .enumerate()
+        .filter(|(_, l)| !l.trim().is_empty());
+    let Some((_, header)) = lines.next() else {
+        return Err(Failure::usage(format!(
+            "{p}: empty file; the header must name {}",
+            columns.join(",")
+        )));
+    };
+    let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
+    for n in &names {
+        if !columns.iter().any(|c| c == n) {
+            return Err(Failure::usage(format!(
+                "{p}:1: unknown column {n:?}; the kernel's parameters are {}",
+                columns.join(",")
+            )));
+        }
+    }
+    let mut order = Vec::new();
+    for c in columns {
+        match names.iter().position(|n| n == c) {
+            Some(i) => order.push(i),
+            None => {
+                return Err(Failure::usage(format!(
+                    "{p}:1: missing column {c:?}; the header must name {}",
+                    columns.join(",")
+                )))
+            }
+        }
+    }
+    let mut rows = Vec::new();
+    for (i, line) in lines {
+        let cells: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
+        if cells.len() != names.len() {
+            return Err(Failure::usage(format!(
+                "{p}:{}: {} values for {} columns",
+                i + 1,
+                cells.len(),
+                names.len()
+            )));
+        }
+        let mut row = Vec::with_capacity(columns.len());
+        for &k in &order {
+            let v: f32 = cells[k].parse().map_err(|_| {
+                Failure::usage(format!(
+                    "{p}:{}: column {}: {:?} is not a number",
+                    i + 1,
+                    names[k],
+                    cells[k]
+                ))
+            })?;
+            row.push(v);
+        }
+        rows.push(row);
+    }
+    Ok(rows)
+}
+
+pub fn run(a: EvalArgs) -> Result<u8, Failure> {
+    let kernel = find(&a.kernel).ok_or_else(|| {
+        let names: Vec<&str> = registry().iter().map(|k| k.name).collect();
+        Failure::usage(format!(
+            "no kernel {:?}; kernels: {}",
+            a.kernel,
+            names.join(", ")
+        ))
+    })?;
+    let columns = kernel.param_columns();
+    let rows = read_inputs(&a.input, &columns)?;
+    let n = rows.len();
+    let flat: Vec<f32> = rows.concat();
+    let w = kernel.out_stride();
+    let outs: Vec<&str> = if w == 1 {
+        vec!["out"]
+    } else {
+        vec!["out.x", "out.y", "out.z"]
+    };
+    let mut header: Vec<String> = columns.clone();
+    header.extend(outs.iter().map(|s| s.to_string()));
+    let mut cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| r.iter().map(|x| format!("{x:e}")).collect())
+        .collect();
+    match a.backend {
+        Backend::Gpu => {
+            let program = load_program(&a.shader)?;
+            let gpu = open_gpu(&a.gpu)?;
+            let p = prepare(kernel, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
+            let out = gpu.run(&p.gpu, &flat, n);
+            for (i, c) in cells.iter_mut().enumerate() {
+                c.extend(out[i * w..(i + 1) * w].iter().map(|x| format!("{x:e}")));
+            }
+        }
+        Backend::Cpu => {
+            let program = load_program(&a.shader)?;
+            let r = reflect(&kernel, &program).map_err(|e| Failure::usage(e.0))?;
+            let point = interpret::<f32>(&program, &r, &flat, n).map_err(Failure::usage)?;
+            let env = interpret::<Envelope>(&program, &r, &flat, n).map_err(Failure::usage)?;
+            for s in &outs {
+                header.push(format!("lo{}", &s[3..]));
+                header.push(format!("hi{}", &s[3..]));
+            }
+            for (i, c) in cells.iter_mut().enumerate() {
+                c.extend(point[i * w..(i + 1) * w].iter().map(|x| format!("{x:e}")));
+                for e in &env[i * w..(i + 1) * w] {
+                    c.push(format!("{:e}", e.lo));
+                    c.push(format!("{:e}", e.hi));
+                }
+            }
+        }
+        Backend::Ref => {
+            for (i, c) in cells.iter_mut().enumerate() {
+                let a: Vec<f64> = rows[i].iter().map(|&x| x as f64).collect();
+                c.extend((kernel.twin.f64)(&a).iter().map(|x| format!("{x:e}")));
+            }
+        }
+    }
+    let mut text = header.join(",");
+    text.push('\n');
+    for c in cells {
+        text.push_str(&c.join(","));
+        text.push('\n');
+    }
+    match &a.output {
+        Some(path) => {
+            let dir = path
+                .parent()
+                .filter(|d| !d.as_os_str().is_empty())
+                .unwrap_or(std::path::Path::new("."));
+            let name = path
+                .file_name()
+                .ok_or_else(|| Failure::usage(format!("{}: not a file name", path.display())))?;
+            harness::report::write_atomic(dir, &name.to_string_lossy(), text.as_bytes())
+                .map_err(|e| Failure::usage(format!("{}: cannot write: {e}", path.display())))?;
+        }
+        None => print!("{text}"),
+    }
+    Ok(0)
+}
