@@ -284,3 +284,42 @@ pub fn approximation_cost(kernel: &Kernel, exact: &Kernel, cases: &[Phys]) -> Ap
         rel_error_p95: q(0.95),
     }
 }
+
+/// Check `cases` for one kernel of `program` in batches; the statistics of all of them.
+pub fn check_cases(
+    kernel: Kernel,
+    program: &Program,
+    gpu: &Gpu,
+    cases: &[Phys],
+) -> Result<KernelStats, String> {
+    let mut stats = KernelStats::new(
+        kernel.name,
+        kernel.signature(),
+        kernel.domain.describe,
+        kernel.budget,
+    );
+    let p = prepare(kernel, program, gpu).map_err(|e| e.0)?;
+    for chunk in cases.chunks(1 << 16) {
+        run_batch(&p, program, gpu, chunk, &mut stats)?;
+    }
+    stats.finish();
+    Ok(stats)
+}
+
+/// The shipped library with `from` replaced by `to` in one shader file (the checks' mutants);
+/// panics when `from` is not there, so a mutant can never silently test the original.
+pub fn mutated_library(file: &str, from: &str, to: &str) -> Result<Program, String> {
+    let mut source = crate::shader::Source::new();
+    let mut found = false;
+    for (path, text) in crate::shader::SHIPPED {
+        if path.ends_with(file) {
+            assert!(text.contains(from), "{file} no longer contains {from:?}");
+            found = true;
+            source.push(*path, &text.replace(from, to));
+        } else {
+            source.push(*path, text);
+        }
+    }
+    assert!(found, "no shipped file {file}");
+    Program::compile(source).map_err(|e| e.message)
+}

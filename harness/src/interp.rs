@@ -155,6 +155,10 @@ struct Frame<R> {
     brk: Vec<bool>,
     cont: Vec<bool>,
     indet: Vec<bool>,
+    /// Return values of branches some lanes may have taken (an ambiguous condition whose one side
+    /// returned while the other went on), joined into the result when the function ends.
+    pending: Option<Val<R>>,
+    pending_mask: Vec<bool>,
 }
 
 const MAX_LOOP_ITERATIONS: usize = 1 << 20;
@@ -198,6 +202,8 @@ impl<'m> Interp<'m> {
                     brk: vec![false; n],
                     cont: vec![false; n],
                     indet: vec![false; n],
+                    pending: None,
+                    pending_mask: vec![false; n],
                 };
                 let mut fr = frame_tmp;
                 v = (*self.eval(f, &mut fr, init, n)?).clone();
@@ -213,12 +219,17 @@ impl<'m> Interp<'m> {
             brk: vec![false; n],
             cont: vec![false; n],
             indet: vec![false; n],
+            pending: None,
+            pending_mask: vec![false; n],
         };
         if let Some(res) = &f.result {
             fr.ret = Some(self.zero_of(res.ty, n, None)?);
         }
         self.exec_block(f, &mut fr, &f.body, mask)?;
         let mut ret = fr.ret.take().unwrap_or(Val::F(vec![]));
+        if let Some(p) = &fr.pending {
+            ret.hull_with(p, &fr.pending_mask);
+        }
         ret.set_nan(&fr.indet);
         Ok(ret)
     }
@@ -452,35 +463,67 @@ impl<'m> Interp<'m> {
         );
         self.exec_block(f, fr, reject, e)?;
         let n = t.len();
-        // lanes that only took the accept branch take its state
-        let only_t: Vec<bool> = (0..n).map(|i| t[i] && !both[i]).collect();
+        // Per lane: take the accept branch's state, hull both, or keep the reject branch's.
+        let mut take_a: Vec<bool> = (0..n).map(|i| t[i] && !both[i]).collect();
+        let mut hull = vec![false; n];
+        let (mut pend_a, mut pend_b) = (vec![false; n], vec![false; n]);
+        for i in 0..n {
+            if !both[i] {
+                continue;
+            }
+            match (a.2[i], fr.returned[i]) {
+                (true, true) => hull[i] = true,
+                (false, false) => {
+                    if fr.brk[i] != a.3[i] || fr.cont[i] != a.4[i] {
+                        // One side leaves the loop and the other does not: no single bound.
+                        fr.indet[i] = true;
+                        fr.returned[i] = true;
+                    } else {
+                        hull[i] = true;
+                    }
+                }
+                // accept returned, reject goes on: remember the accept's return value
+                (true, false) => pend_a[i] = true,
+                // reject returned, accept goes on: remember the reject's, continue as accept
+                (false, true) => {
+                    pend_b[i] = true;
+                    take_a[i] = true;
+                }
+            }
+        }
+        if let (Some(ra), Some(rb)) = (a.1.as_ref(), fr.ret.as_ref()) {
+            let pending = fr.pending.get_or_insert_with(|| ra.clone());
+            for (mask, src) in [(&pend_a, ra), (&pend_b, rb)] {
+                let fresh: Vec<bool> = (0..n).map(|i| mask[i] && !fr.pending_mask[i]).collect();
+                let again: Vec<bool> = (0..n).map(|i| mask[i] && fr.pending_mask[i]).collect();
+                pending.blend(src, &fresh);
+                pending.hull_with(src, &again);
+            }
+            for i in 0..n {
+                fr.pending_mask[i] |= pend_a[i] || pend_b[i];
+            }
+        }
         for (dst, src) in fr.locals.iter_mut().zip(&a.0) {
-            dst.blend(src, &only_t);
-            dst.hull_with(src, both);
+            dst.blend(src, &take_a);
+            dst.hull_with(src, &hull);
         }
         if let (Some(dst), Some(src)) = (fr.ret.as_mut(), a.1.as_ref()) {
-            dst.blend(src, &only_t);
-            dst.hull_with(src, both);
+            dst.blend(src, &take_a);
+            dst.hull_with(src, &hull);
         }
         for i in 0..n {
-            if only_t[i] {
+            if take_a[i] {
                 fr.returned[i] = a.2[i];
                 fr.brk[i] = a.3[i];
                 fr.cont[i] = a.4[i];
-            } else if both[i]
-                && (fr.returned[i] != a.2[i] || fr.brk[i] != a.3[i] || fr.cont[i] != a.4[i])
-            {
-                // The two branches leave differently: no single bound for this lane.
-                fr.indet[i] = true;
-                fr.returned[i] = true;
             }
         }
-        // integer locals that differ between the branches
+        // integer locals that differ between hulled branches have no single value
         for (dst, src) in fr.locals.iter().zip(&a.0) {
             if let (Val::I(d, _), Val::I(s, _)) = (dst, src) {
                 for (dc, sc) in d.iter().zip(s) {
                     for i in 0..n {
-                        if both[i] && dc[i] != sc[i] {
+                        if hull[i] && dc[i] != sc[i] {
                             fr.indet[i] = true;
                         }
                     }

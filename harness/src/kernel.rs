@@ -143,7 +143,7 @@ pub fn registry() -> Vec<Kernel> {
             twin: twin!(|a| D_GGX(a[0], a[1])),
             domain: Domain {
                 contains: |p, _| p.perceptual_roughness >= D_GGX_PLAIN_FLOOR,
-                describe: "r ≥ 0.25: below it 1 − ⟨n·h⟩² cancels at the peak (see D_GGX_Lagrange)",
+                describe: "r ≥ 0.17783 (10^-0.75): below it 1 − ⟨n·h⟩² cancels at the peak (see D_GGX_Lagrange)",
             },
             budget: HALF_FLOAT_BUDGET,
             approximates: None,
@@ -309,7 +309,7 @@ pub fn registry() -> Vec<Kernel> {
 
 /// Where plain D_GGX keeps its envelope within budget at the peak (measured by the stability
 /// test `plain_d_ggx_loses_precision_where_lagrange_does_not`).
-pub const D_GGX_PLAIN_FLOOR: f64 = 0.25;
+pub const D_GGX_PLAIN_FLOOR: f64 = 0.17783;
 
 pub fn find(name: &str) -> Option<Kernel> {
     registry().into_iter().find(|k| k.name == name)

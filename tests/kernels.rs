@@ -1,0 +1,96 @@
+//! Every kernel passes every verdict over proptest-generated roughness, IoR, metal f0, angles and
+//! materials. One proptest case is one batch of up to 4096 parameter sets run in one dispatch;
+//! shrinking removes sets until one failing set is left. 120 batches average 246k cases per kernel
+//! (at least 10⁵ is asserted).
+
+mod common;
+
+use harness::cases::batch;
+use harness::check::{prepare, run_batch};
+use harness::kernel::find;
+use harness::report::failed_verdicts;
+use harness::verdict::KernelStats;
+use proptest::prelude::*;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+const BATCH: usize = 4096;
+const MIN_CASES: usize = 100_000;
+
+fn check_kernel(name: &str) {
+    let gpu = common::gpu();
+    let program = common::shipped();
+    let p = prepare(find(name).unwrap(), program, gpu).unwrap();
+    let ran = AtomicUsize::new(0);
+    let config = ProptestConfig {
+        cases: 120,
+        max_shrink_iters: 1_000_000,
+        ..ProptestConfig::default()
+    };
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        failure_persistence: Some(Box::new(
+            proptest::test_runner::FileFailurePersistence::Direct(
+                "proptest-regressions/kernels.txt",
+            ),
+        )),
+        source_file: Some("tests/kernels.rs"),
+        ..config
+    });
+    let result = runner.run(&batch(BATCH), |cases| {
+        let mut stats = KernelStats::default();
+        let verdicts = run_batch(&p, program, gpu, &cases, &mut stats).unwrap();
+        ran.fetch_add(verdicts.len(), Ordering::Relaxed);
+        if let Some(w) = stats.worst.as_ref().filter(|w| !w.verdict.pass()) {
+            return Err(TestCaseError::fail(format!(
+                "{name}: args {:?}, gpu {:?}, envelope {:?}, reference {:?}: {}",
+                w.args,
+                w.gpu,
+                w.envelope,
+                w.reference,
+                failed_verdicts(&w.verdict)
+            )));
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    let n = ran.load(Ordering::Relaxed);
+    // Cases outside a kernel's documented domain are not run, so count what did run.
+    assert!(n >= MIN_CASES, "{name}: only {n} cases ran");
+}
+
+macro_rules! kernel_tests {
+    ($($t:ident: $k:expr,)*) => {$(
+        #[test]
+        fn $t() {
+            check_kernel($k);
+        }
+    )*};
+}
+
+kernel_tests! {
+    d_ggx: "D_GGX",
+    d_ggx_lagrange: "D_GGX_Lagrange",
+    v_smith_ggx_correlated: "V_SmithGGXCorrelated",
+    v_smith_ggx_correlated_fast: "V_SmithGGXCorrelatedFast",
+    f_schlick: "F_Schlick",
+    f_schlick_pow: "F_Schlick_pow",
+    fd_lambert: "Fd_Lambert",
+    fd_burley: "Fd_Burley",
+    f0_from_reflectance: "f0_from_reflectance",
+    f0_from_ior: "f0_from_ior",
+    f90_micro_occlusion: "f90_micro_occlusion",
+    brdf_standard: "brdf_standard",
+}
+
+#[test]
+fn every_registered_kernel_has_a_test() {
+    let src = include_str!("kernels.rs");
+    for k in harness::kernel::registry() {
+        assert!(
+            src.contains(&format!("\"{}\"", k.name)),
+            "no proptest for {}",
+            k.name
+        );
+    }
+}

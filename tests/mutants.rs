@@ -1,0 +1,135 @@
+//! The checks bite: deliberately wrong shader variants, made by editing the shipped source (so
+//! they can never drift from it), run through the same pipeline, and each one fails.
+
+mod common;
+
+use harness::cases::{batch, catalog, sample};
+use harness::check::{check_cases, mutated_library, prepare, run_batch};
+use harness::kernel::find;
+use harness::verdict::KernelStats;
+use proptest::test_runner::{Config, TestError, TestRunner};
+
+/// Run `kernel` of the mutated library on the catalog and random cases; return its statistics.
+fn run_mutant(file: &str, from: &str, to: &str, kernel: &str) -> KernelStats {
+    let program = mutated_library(file, from, to).unwrap();
+    let mut cases = catalog();
+    cases.extend(sample(20_000, 3));
+    check_cases(find(kernel).unwrap(), &program, common::gpu(), &cases).unwrap()
+}
+
+fn assert_incorrect(s: &KernelStats, what: &str) {
+    assert!(
+        s.correctness < s.cases,
+        "{what}: every case still passes correctness"
+    );
+    assert!(!s.pass());
+}
+
+#[test]
+fn a_missing_one_over_pi_fails() {
+    let s = run_mutant(
+        "brdf.wgsl",
+        "return a2 / (PI * f * f);",
+        "return a2 / (f * f);",
+        "D_GGX",
+    );
+    assert_incorrect(&s, "D_GGX without 1/π");
+    // Conformance still holds: the GPU runs the wrong shader faithfully. Only correctness sees it.
+    assert_eq!(s.conformance, s.cases);
+}
+
+#[test]
+fn alpha_where_perceptual_roughness_belongs_fails() {
+    // The original report's trap: the diffuse term given α instead of r.
+    let s = run_mutant(
+        "brdf.wgsl",
+        "let Fd = diffuse_color * Fd_Burley(NoV, NoL, LoH, r);",
+        "let Fd = diffuse_color * Fd_Burley(NoV, NoL, LoH, a);",
+        "brdf_standard",
+    );
+    assert_incorrect(&s, "Fd_Burley given α");
+}
+
+#[test]
+fn a_separable_smith_g_instead_of_the_height_correlated_one_fails() {
+    let s = run_mutant(
+        "brdf.wgsl",
+        "    return 0.5 / (GGXV + GGXL);\n}\n\n// Hammon",
+        "    return 1.0 / ((NoV + sqrt((-NoV * a2 + NoV) * NoV + a2)) * (NoL + sqrt((-NoL * a2 + NoL) * NoL + a2)));\n}\n\n// Hammon",
+        "V_SmithGGXCorrelated",
+    );
+    assert_incorrect(&s, "separable G");
+}
+
+#[test]
+fn a_wrong_constant_fails() {
+    let s = run_mutant(
+        "brdf.wgsl",
+        "return 0.16 * reflectance * reflectance;",
+        "return 0.18 * reflectance * reflectance;",
+        "f0_from_reflectance",
+    );
+    assert_incorrect(&s, "0.18 for 0.16");
+}
+
+#[test]
+fn a_wrong_angle_fails() {
+    let s = run_mutant(
+        "brdf.wgsl",
+        "let F = F_Schlick(f0, f90, LoH);",
+        "let F = F_Schlick(f0, f90, NoH);",
+        "brdf_standard",
+    );
+    assert_incorrect(&s, "Fresnel of ⟨n·h⟩");
+}
+
+#[test]
+fn a_literal_is_judged_by_the_real_it_stands_for() {
+    // 1/π spelled with fewer digits but rounding to the same f32 is still correct ...
+    let s = run_mutant(
+        "common.wgsl",
+        "const INV_PI: f32 = 0.318309886183791;",
+        "const INV_PI: f32 = 0.31830988;",
+        "Fd_Lambert",
+    );
+    assert!(s.pass());
+    // ... while one that rounds to the next f32 (one ULP off) is a wrong constant.
+    let s = run_mutant(
+        "common.wgsl",
+        "const INV_PI: f32 = 0.318309886183791;",
+        "const INV_PI: f32 = 0.31830989;",
+        "Fd_Lambert",
+    );
+    assert_incorrect(&s, "1/π one f32 ULP off");
+}
+
+#[test]
+fn shrinking_ends_at_one_failing_parameter_set() {
+    let program = mutated_library(
+        "brdf.wgsl",
+        "return a2 / (PI * f * f);",
+        "return a2 / (f * f);",
+    )
+    .unwrap();
+    let gpu = common::gpu();
+    let p = prepare(find("D_GGX").unwrap(), &program, gpu).unwrap();
+    let mut runner = TestRunner::new(Config {
+        cases: 4,
+        max_shrink_iters: 1_000_000,
+        failure_persistence: None,
+        ..Config::default()
+    });
+    let r = runner.run(&batch(256), |cases| {
+        let mut stats = KernelStats::default();
+        run_batch(&p, &program, gpu, &cases, &mut stats).unwrap();
+        proptest::prop_assert!(stats.worst.map(|w| w.verdict.pass()).unwrap_or(true));
+        Ok(())
+    });
+    match r {
+        Err(TestError::Fail(_, minimal)) => {
+            let inside: Vec<_> = harness::check::arguments(&p.kernel, &minimal).0;
+            assert_eq!(inside.len(), 1, "shrunk to {} sets", inside.len());
+        }
+        other => panic!("the mutant should fail: {other:?}"),
+    }
+}
