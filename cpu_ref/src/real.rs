@@ -38,7 +38,7 @@ impl Tri {
             Tri::False
         }
     }
-    pub fn not(self) -> Tri {
+    pub fn negate(self) -> Tri {
         match self {
             Tri::False => Tri::True,
             Tri::True => Tri::False,
@@ -53,7 +53,7 @@ impl Tri {
         }
     }
     pub fn or(self, o: Tri) -> Tri {
-        self.not().and(o.not()).not()
+        self.negate().and(o.negate()).negate()
     }
     pub fn xor(self, o: Tri) -> Tri {
         match (self, o) {
@@ -143,7 +143,7 @@ pub trait Real:
         o.le(self)
     }
     fn ne(self, o: Self) -> Tri {
-        self.eq(o).not()
+        self.eq(o).negate()
     }
     /// The smallest value of this type that contains both.
     fn hull(self, o: Self) -> Self;
@@ -518,15 +518,9 @@ pub fn ulp_f32(x: f64) -> f64 {
     if !a.is_finite() {
         return INF;
     }
-    let e = a.log2().floor();
-    // guard against log2 rounding at binade edges
-    let mut p = 2f64.powf(e);
-    if p > a {
-        p *= 0.5;
-    } else if p * 2.0 <= a {
-        p *= 2.0;
-    }
-    p * f32::EPSILON as f64
+    // 2^(e − 23) for a in [2^e, 2^(e+1)), read off the f64 exponent field.
+    let e = ((a.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+    f64::from_bits(((e - 23 + 1023) as u64) << 52)
 }
 
 /// The largest f32 ≤ x.
@@ -1184,6 +1178,16 @@ mod tests {
         assert!(e.lo <= exact && exact <= e.hi);
         // correctly rounded: at most the two f32 neighbours of the exact sum
         assert!(e.hi - e.lo <= ulp_f32(exact));
+    }
+
+    #[test]
+    fn ulp_is_the_spacing_of_the_binade() {
+        assert_eq!(ulp_f32(1.0), f32::EPSILON as f64);
+        assert_eq!(ulp_f32(1.5), f32::EPSILON as f64);
+        assert_eq!(ulp_f32(0.75), f32::EPSILON as f64 / 2.0);
+        assert_eq!(ulp_f32(-3.0), 2.0 * f32::EPSILON as f64);
+        let x = 0.1f32;
+        assert_eq!(ulp_f32(x as f64), (x.next_up() - x) as f64);
     }
 
     #[test]

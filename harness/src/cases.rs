@@ -182,17 +182,28 @@ pub fn batch(size: usize) -> impl Strategy<Value = Vec<Phys>> {
     proptest::collection::vec(phys(), 1..=size)
 }
 
-/// Draw `n` parameter sets from the strategies with a fixed seed (the CLI's cases).
+/// Draw `n` parameter sets from the strategies with a fixed seed (the CLI's cases): the same
+/// (n, seed) always gives the same sets. Drawn in parallel, in blocks with their own seeds.
 pub fn sample(n: usize, seed: u64) -> Vec<Phys> {
     use proptest::strategy::ValueTree;
     use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
-    let mut bytes = [0u8; 32];
-    bytes[..8].copy_from_slice(&seed.to_le_bytes());
-    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
-    let mut runner = TestRunner::new_with_rng(Config::default(), rng);
-    let s = phys();
-    (0..n)
-        .map(|_| s.new_tree(&mut runner).expect("strategy").current())
+    use rayon::prelude::*;
+    const BLOCK: usize = 4096;
+    let blocks: Vec<usize> = (0..n.div_ceil(BLOCK)).collect();
+    blocks
+        .par_iter()
+        .flat_map_iter(|&b| {
+            let mut bytes = [0u8; 32];
+            bytes[..8].copy_from_slice(&seed.to_le_bytes());
+            bytes[8..16].copy_from_slice(&(b as u64).to_le_bytes());
+            let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &bytes);
+            let mut runner = TestRunner::new_with_rng(Config::default(), rng);
+            let s = phys();
+            let m = BLOCK.min(n - b * BLOCK);
+            (0..m)
+                .map(|_| s.new_tree(&mut runner).expect("strategy").current())
+                .collect::<Vec<_>>()
+        })
         .collect()
 }
 

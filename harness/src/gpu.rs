@@ -45,6 +45,13 @@ impl Gpu {
     /// Open a device. `choice` picks an adapter whose name contains it (case-insensitive);
     /// otherwise the first hardware adapter, then any other (lavapipe is a `Cpu` adapter).
     pub fn open(choice: Option<&str>) -> Result<Gpu, NoAdapter> {
+        // Mesa's window-system probing complains on stderr without a runtime dir; give it one.
+        if std::env::var_os("XDG_RUNTIME_DIR").is_none() {
+            let dir = std::env::temp_dir().join("pbrcheck-xdg");
+            if std::fs::create_dir_all(&dir).is_ok() {
+                std::env::set_var("XDG_RUNTIME_DIR", &dir);
+            }
+        }
         let instance = wgpu::Instance::new(wgpu::InstanceDescriptor {
             backends: wgpu::Backends::VULKAN | wgpu::Backends::METAL,
             ..wgpu::InstanceDescriptor::new_without_display_handle_from_env()
@@ -112,7 +119,7 @@ impl Gpu {
             device_type: format!("{:?}", self.info.device_type),
             wgpu: "30".into(),
             naga: "30".into(),
-            max_storage_buffer_binding_size: self.limits.max_storage_buffer_binding_size as u64,
+            max_storage_buffer_binding_size: self.limits.max_storage_buffer_binding_size,
             max_compute_workgroups_per_dimension: self.limits.max_compute_workgroups_per_dimension,
             max_compute_invocations_per_workgroup: self
                 .limits

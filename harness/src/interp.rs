@@ -12,6 +12,8 @@
 //! (for and while lower to it), break, continue, return, and the math built-ins shading code uses.
 //! Anything else is an [`InterpError`] naming the construct and its source location.
 
+#![allow(clippy::needless_range_loop)] // lane loops index several parallel columns
+
 use cpu_ref::{Real, Tri};
 use naga::{
     BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
@@ -653,7 +655,7 @@ impl<'m> Interp<'m> {
                     }
                     (Uo::LogicalNot, Val::B(c)) => Val::B(
                         c.iter()
-                            .map(|col| col.iter().map(|x| x.not()).collect())
+                            .map(|col| col.iter().map(|x| x.negate()).collect())
                             .collect(),
                     ),
                     (Uo::BitwiseNot, Val::I(c, s)) => {
@@ -820,13 +822,21 @@ impl<'m> Interp<'m> {
         if leaves.len() < 3 {
             return Ok(Val::F(cols));
         }
-        let mut vals = Vec::with_capacity(leaves.len());
+        let mut held = Vec::with_capacity(leaves.len());
         for (l, _) in &leaves {
-            match &*self.eval(f, fr, *l, n)? {
-                Val::F(c) => vals.push(c.clone()),
-                _ => return Ok(Val::F(cols)),
+            let v = self.eval(f, fr, *l, n)?;
+            if !matches!(&*v, Val::F(_)) {
+                return Ok(Val::F(cols));
             }
+            held.push(v);
         }
+        let vals: Vec<&Vec<Vec<R>>> = held
+            .iter()
+            .map(|v| match &**v {
+                Val::F(c) => c,
+                _ => unreachable!(),
+            })
+            .collect();
         let flags: Vec<bool> = leaves.iter().map(|l| l.1).collect();
         let mut out = cols;
         let mut buf = vec![R::zero(); vals.len()];
@@ -1057,7 +1067,7 @@ fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val
         (Val::B(a), Val::B(b)) => match op {
             Bo::LogicalAnd | Bo::And => Val::B(zip_cols(a, b, |x, y| x.and(y))),
             Bo::LogicalOr | Bo::InclusiveOr => Val::B(zip_cols(a, b, |x, y| x.or(y))),
-            Bo::Equal => Val::B(zip_cols(a, b, |x, y| x.xor(y).not())),
+            Bo::Equal => Val::B(zip_cols(a, b, |x, y| x.xor(y).negate())),
             Bo::NotEqual | Bo::ExclusiveOr => Val::B(zip_cols(a, b, |x, y| x.xor(y))),
             _ => return unsupported(format!("the boolean operator {op:?}"), span),
         },
