@@ -124,7 +124,8 @@ pub fn write_check_report(
 ) -> std::io::Result<()> {
     let kernels = crate::kernel::registry();
     for s in all {
-        if let (Some(w), Some(k)) = (&s.worst, kernels.iter().find(|k| k.name == s.kernel)) {
+        let kernel = kernels.iter().find(|k| k.name == s.kernel && k.in_stride() > 0);
+        if let (Some(w), Some(k)) = (&s.worst, kernel) {
             let mut csv = k.param_columns().join(",");
             csv.push('\n');
             let vals: Vec<String> = w.args.iter().map(|x| format!("{x:e}")).collect();
