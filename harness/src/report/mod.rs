@@ -124,7 +124,9 @@ pub fn write_check_report(
 ) -> std::io::Result<()> {
     let kernels = crate::kernel::registry();
     for s in all {
-        let kernel = kernels.iter().find(|k| k.name == s.kernel && k.in_stride() > 0);
+        let kernel = kernels
+            .iter()
+            .find(|k| k.name == s.kernel && k.in_stride() > 0);
         if let (Some(w), Some(k)) = (&s.worst, kernel) {
             let mut csv = k.param_columns().join(",");
             csv.push('\n');
