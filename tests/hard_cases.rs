@@ -156,9 +156,13 @@ fn the_roughness_floor_is_what_keeps_brdf_standard_stable() {
         "const MIN_PERCEPTUAL_ROUGHNESS: f32 = 0.0;",
     )
     .unwrap();
-    let mut k = find("brdf_standard").unwrap();
-    k.twin = find("brdf_standard").unwrap().twin;
-    let s = check_cases(k, &unfloored, gpu, &zero_roughness).unwrap();
+    let s = check_cases(
+        find("brdf_standard").unwrap(),
+        &unfloored,
+        gpu,
+        &zero_roughness,
+    )
+    .unwrap();
     assert!(
         s.stability < s.cases,
         "brdf_standard without a floor should be unstable at r = 0"

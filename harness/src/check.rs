@@ -46,7 +46,6 @@ pub fn reflect(kernel: &Kernel, program: &Program) -> Result<Reflected, PrepareE
         .map(|(n, t)| (n.to_string(), *t))
         .collect();
     if got != want || r.result != Some(kernel.result) {
-        let f = &program.module.functions[r.handle];
         let at = program
             .module
             .functions
@@ -54,7 +53,6 @@ pub fn reflect(kernel: &Kernel, program: &Program) -> Result<Reflected, PrepareE
             .to_range()
             .map(|x| format!("{}: ", program.locate(x.start as u32)))
             .unwrap_or_default();
-        let _ = f;
         let ps: Vec<String> = got
             .iter()
             .map(|(n, t)| format!("{n}: {}", t.wgsl()))

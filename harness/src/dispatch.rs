@@ -14,8 +14,11 @@ pub struct GpuKernel {
 
 /// Buffers kept on the device between dispatches (for kernel-only throughput).
 pub struct Resident {
+    // `input` and `count` are only referred to by `bind`; holding them keeps them alive.
+    #[allow(dead_code)]
     input: wgpu::Buffer,
     output: wgpu::Buffer,
+    #[allow(dead_code)]
     count: wgpu::Buffer,
     bind: wgpu::BindGroup,
     pub cases: usize,
@@ -169,7 +172,6 @@ impl Gpu {
         }
         self.queue.submit([enc.finish()]);
         let _ = self.device.poll(wgpu::PollType::wait_indefinitely());
-        let _ = (&r.input, &r.count);
     }
 
     fn read_back(&self, r: &Resident, k: &GpuKernel) -> Vec<f32> {

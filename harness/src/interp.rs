@@ -190,31 +190,9 @@ impl<'m> Interp<'m> {
     ) -> Res<Val<R>> {
         let f = &self.module.functions[func];
         let n = mask.len();
-        let mut locals = Vec::with_capacity(f.local_variables.len());
-        for (_, lv) in f.local_variables.iter() {
-            let mut v = self.zero_of(lv.ty, n, None)?;
-            if let Some(init) = lv.init {
-                // Local initializers are constant expressions in the function's arena.
-                let frame_tmp = Frame::<R> {
-                    exprs: vec![None; f.expressions.len()],
-                    locals: vec![],
-                    args: args.clone(),
-                    ret: None,
-                    returned: vec![false; n],
-                    brk: vec![false; n],
-                    cont: vec![false; n],
-                    indet: vec![false; n],
-                    pending: None,
-                    pending_mask: vec![false; n],
-                };
-                let mut fr = frame_tmp;
-                v = (*self.eval(f, &mut fr, init, n)?).clone();
-            }
-            locals.push(v);
-        }
         let mut fr = Frame {
             exprs: vec![None; f.expressions.len()],
-            locals,
+            locals: Vec::with_capacity(f.local_variables.len()),
             args,
             ret: None,
             returned: vec![false; n],
@@ -224,6 +202,14 @@ impl<'m> Interp<'m> {
             pending: None,
             pending_mask: vec![false; n],
         };
+        for (_, lv) in f.local_variables.iter() {
+            // Local initializers are constant expressions in the function's arena.
+            let v = match lv.init {
+                Some(init) => (*self.eval(f, &mut fr, init, n)?).clone(),
+                None => self.zero_of(lv.ty, n, None)?,
+            };
+            fr.locals.push(v);
+        }
         if let Some(res) = &f.result {
             fr.ret = Some(self.zero_of(res.ty, n, None)?);
         }

@@ -13,14 +13,6 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ("shaders/brdf.wgsl", include_str!("../../shaders/brdf.wgsl")),
 ];
 
-pub fn shipped_text(name: &str) -> &'static str {
-    SHIPPED
-        .iter()
-        .find(|(p, _)| p.ends_with(name))
-        .map(|(_, t)| *t)
-        .unwrap_or_else(|| panic!("no shipped shader {name}"))
-}
-
 /// Workgroup size of the generated wrapper.
 pub const WRAPPER_WORKGROUP: u32 = 64;
 
@@ -68,7 +60,7 @@ impl Source {
         }
         s
     }
-    /// A user's files, read from disk, after the shipped common.wgsl only when `with_common`.
+    /// A user's files, read from disk, in the order given.
     pub fn from_files(paths: &[PathBuf]) -> Result<Self, String> {
         let mut s = Source::new();
         for p in paths {

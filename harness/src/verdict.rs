@@ -215,33 +215,4 @@ impl KernelStats {
             && self.correctness == self.cases
             && self.stability == self.cases
     }
-    pub fn merge(&mut self, mut o: KernelStats) {
-        self.cases += o.cases;
-        self.conformance += o.conformance;
-        self.correctness += o.correctness;
-        self.stability += o.stability;
-        self.nonfinite += o.nonfinite;
-        self.indeterminate += o.indeterminate;
-        self.ulps.append(&mut o.ulps);
-        self.widths.append(&mut o.widths);
-        for f in o.failures {
-            let same = self
-                .failures
-                .iter()
-                .filter(|g| g.verdict.severity() == f.verdict.severity())
-                .count();
-            if same < KEEP_FAILURES {
-                self.failures.push(f);
-            }
-        }
-        if let Some(ow) = o.worst {
-            let replace = match &self.worst {
-                None => true,
-                Some(w) => ow.verdict.worse_than(&w.verdict),
-            };
-            if replace {
-                self.worst = Some(ow);
-            }
-        }
-    }
 }
