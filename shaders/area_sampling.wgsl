@@ -5,28 +5,7 @@
 // estimate is unbiased, and the grid stratifies it). For reference renders, and to measure what
 // ground truth costs on a GPU. No trigonometry: WGSL bounds sin and cos only to 2^-11 absolute,
 // so angles come from a rational map of the circle. Positions are relative to the shading point.
-// Needs common.wgsl and area.wgsl.
-
-// A unit vector t1 perpendicular to the unit vector w, as Duff et al. build it (2017, "Building
-// an Orthonormal Basis, Revisited", listing 3): with t2 = cross(w, t1), (t1, t2, w) is a
-// right-handed orthonormal basis.
-fn orthonormal_tangent(w: vec3<f32>) -> vec3<f32> {
-    let s = select(-1.0, 1.0, w.z >= 0.0);
-    let a = -1.0 / (s + w.z);
-    return vec3<f32>(1.0 + s * w.x * w.x * a, s * w.x * w.y * a, -s * w.x);
-}
-
-// The point (cos theta, sin theta) of the unit circle for y in [0, 1), and d theta / dy, by the
-// rational parametrization ((1 - s^2), 2 s) / (1 + s^2), s = tan(theta / 2): s = 4y - 1 sweeps the
-// right half (theta from -pi/2 to pi/2), and s = 3 - 4y mirrored in x the left half back, so that
-// the map is continuous at y = 1/2 and around y = 1 -> 0. d theta / dy = 8 / (1 + s^2).
-fn circle_point(y: f32) -> vec3<f32> {
-    let left = y >= 0.5;
-    let s = select(4.0 * y - 1.0, 3.0 - 4.0 * y, left);
-    let k = 1.0 / (1.0 + s * s);
-    let c = (1.0 - s * s) * k;
-    return vec3<f32>(select(c, -c, left), 2.0 * s * k, 8.0 * k);
-}
+// Needs common.wgsl, area.wgsl and sampling.wgsl.
 
 // What one point p of an emitter, of outward (emitting) normal emitter_normal, contributes per
 // unit area and unit luminance: <n.l>+ <-m.l>+ / d^2, l the direction to p. The second cosine is

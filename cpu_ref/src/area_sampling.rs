@@ -8,26 +8,9 @@
 
 use crate::area::MAX_SIN_SIGMA_SQR;
 use crate::real::Real;
+use crate::sampling::{circle_point, orthonormal_tangent};
 use crate::vec3::{cross, dot, Vec3};
 use std::f64::consts::PI;
-
-/// t1 ⟂ w with (t1, w × t1, w) right-handed and orthonormal (Duff et al. 2017, listing 3).
-pub fn orthonormal_tangent<R: Real>(w: Vec3<R>) -> Vec3<R> {
-    let s = R::select(w.z.ge(R::zero()), R::one(), -R::one());
-    let a = -R::one() / (s + w.z);
-    Vec3::new(R::one() + s * w.x.sqr() * a, s * w.x * w.y * a, -s * w.x)
-}
-
-/// (cos θ, sin θ, dθ/dy) for y ∈ [0, 1): with s = tan(θ/2), cos θ = (1 − s²)/(1 + s²) and
-/// sin θ = 2s/(1 + s²); s = 4y − 1 covers θ ∈ [−π/2, π/2), and s = 3 − 4y with cos θ negated the
-/// rest. dθ = 2 ds/(1 + s²) and |ds/dy| = 4.
-pub fn circle_point<R: Real>(y: R) -> Vec3<R> {
-    let left = y.ge(R::c(0.5));
-    let s = R::select(left, R::c(3.0) - R::c(4.0) * y, R::c(4.0) * y - R::one());
-    let q = R::one() + s.sqr();
-    let c = (R::one() - s.sqr()) / q;
-    Vec3::new(R::select(left, -c, c), R::c(2.0) * s / q, R::c(8.0) / q)
-}
 
 /// ⟨n·l⟩⁺ ⟨−m·l⟩⁺ / |p|², l = p/|p|: a point p of an emitter of outward normal m, per unit area
 /// and luminance (the second cosine is also the visibility of a convex emitter's own surface).

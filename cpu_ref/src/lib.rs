@@ -5,9 +5,12 @@
 pub mod area;
 pub mod area_sampling;
 pub mod brdf;
+pub mod ibl;
+pub mod ibl_bake;
 pub mod ltc;
 pub mod punctual;
 pub mod real;
+pub mod sampling;
 pub mod truth;
 pub mod vec3;
 

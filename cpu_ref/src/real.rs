@@ -367,9 +367,8 @@ mod iv {
         s - x == y
     }
     /// Sums are rounded outward only where they were inexact: an exact integer sum stays exact,
-    /// which a loop counter compared with its bound needs. (Products and quotients are always
-    /// rounded outward: an exact test for them, Dekker's TwoProduct, made the interval
-    /// interpretation three times slower.)
+    /// which a loop counter compared with its bound needs. (For products, Dekker's TwoProduct
+    /// made the interval interpretation three times slower: `mul` counts bits instead.)
     pub fn add(a: I, b: I) -> I {
         let (l, h) = (a.0 + b.0, a.1 + b.1);
         if l.is_nan() || h.is_nan() {
@@ -391,11 +390,40 @@ mod iv {
     pub fn sub(a: I, b: I) -> I {
         add(a, neg(b))
     }
+    /// Significant bits of x's significand (0 for zero): a product of significands with 53
+    /// bits or fewer between them is exact.
+    fn significant_bits(x: f64) -> u32 {
+        if x == 0.0 {
+            return 0;
+        }
+        let m = (x.to_bits() & ((1 << 52) - 1)) | (1 << 52);
+        53 - m.trailing_zeros()
+    }
+    /// Whether x·y is exact: few enough significant bits, and a normal (or zero) result.
+    fn product_is_exact(x: f64, y: f64) -> bool {
+        let p = (x * y).abs();
+        (p == 0.0 || (p >= f64::MIN_POSITIVE && p < INF))
+            && x.is_finite()
+            && y.is_finite()
+            && (x == 0.0 || x.abs() >= f64::MIN_POSITIVE)
+            && (y == 0.0 || y.abs() >= f64::MIN_POSITIVE)
+            && significant_bits(x) + significant_bits(y) <= 53
+    }
+    /// Products are rounded outward unless every corner product is exact by its bit count (a
+    /// product of f32 values always is, and x·x of 1 stays 1, which 1 − x² at x = 1 needs).
     pub fn mul(a: I, b: I) -> I {
         let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
         let lo = p.iter().cloned().fold(INF, f64::min);
         let hi = p.iter().cloned().fold(-INF, f64::max);
-        out(lo, hi)
+        let exact = product_is_exact(a.0, b.0)
+            && product_is_exact(a.0, b.1)
+            && product_is_exact(a.1, b.0)
+            && product_is_exact(a.1, b.1);
+        if exact && !lo.is_nan() && !hi.is_nan() {
+            (lo, hi)
+        } else {
+            out(lo, hi)
+        }
     }
     /// Division; indeterminate when the divisor may be 0.
     pub fn div(a: I, b: I) -> I {

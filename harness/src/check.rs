@@ -245,6 +245,7 @@ pub fn run_batch(
             p.kernel.budget,
             in_domain[i],
             white[i],
+            p.kernel.relative_to_length,
         );
         stats.add(
             || CaseRecord {

@@ -1117,7 +1117,7 @@ fn math<R: Real>(
     n: usize,
     span: Option<u32>,
 ) -> Res<Val<R>> {
-    // Integer min/max/clamp/abs: exact.
+    // Integer min/max/clamp/abs/reverseBits: exact.
     if let Val::I(ai, s) = a {
         let s = *s;
         let bi = match b {
@@ -1132,6 +1132,17 @@ fn math<R: Real>(
             (Mf::Abs, _, _) => Val::I(
                 ai.iter()
                     .map(|c| c.iter().map(|x| x.abs()).collect())
+                    .collect(),
+                s,
+            ),
+            // Values are kept as i64; a u32's bits reverse within its 32.
+            (Mf::ReverseBits, _, _) if !s => Val::I(
+                ai.iter()
+                    .map(|c| {
+                        c.iter()
+                            .map(|&x| (x as u32).reverse_bits() as i64)
+                            .collect()
+                    })
                     .collect(),
                 s,
             ),

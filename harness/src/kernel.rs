@@ -1,5 +1,6 @@
 //! The kernel registry: a WGSL function, its CPU twin in cpu_ref, and its parameter domains.
-//! Adding a kernel is one entry in kernel/brdf.rs, kernel/lights.rs or kernel/sampling.rs; the wrapper comes from
+//! Adding a kernel is one entry in kernel/brdf.rs, kernel/lights.rs, kernel/sampling.rs
+//! or kernel/ibl.rs; the wrapper comes from
 //! naga's reflection of the function.
 
 use crate::cases::{Geometry, Phys};
@@ -93,11 +94,15 @@ pub struct Kernel {
     pub budget: f64,
     /// For an approximation: the exact kernel it stands for (what its accuracy costs).
     pub approximates: Option<&'static str>,
+    /// Envelope widths count relative to the result's length, not each component's size: for a
+    /// direction, since a fetch or a dot product sees the angle it turns by, not a small
+    /// component's own digits; for parts of one albedo, since what is used is their sum.
+    pub relative_to_length: bool,
 }
 
 impl Kernel {
     /// What a registry entry leaves unsaid: defined and stable everywhere, scene white 1, the f16
-    /// budget, not an approximation.
+    /// budget, not an approximation, widths per component.
     pub const DEFAULTS: Kernel = Kernel {
         name: "",
         files: &[],
@@ -110,6 +115,7 @@ impl Kernel {
         domain: EVERYWHERE,
         budget: HALF_FLOAT_BUDGET,
         approximates: None,
+        relative_to_length: false,
     };
 
     pub fn signature(&self) -> String {
@@ -155,11 +161,13 @@ fn cat(parts: &[&[f32]]) -> Vec<f32> {
 }
 
 mod brdf;
+mod ibl;
 mod light_domains;
 mod lights;
 mod sampling;
 
 pub use brdf::{brdf_kernels, D_GGX_PLAIN_FLOOR};
+pub use ibl::{ibl_kernels, DFG_CHECK_SAMPLES};
 pub use lights::{light_kernels, ltc_table, rectangle_corners};
 pub use sampling::{sampling_kernels, CHECK_STRATA};
 
@@ -168,6 +176,7 @@ pub fn registry() -> Vec<Kernel> {
     let mut all = brdf_kernels();
     all.extend(light_kernels());
     all.extend(sampling_kernels());
+    all.extend(ibl_kernels());
     all
 }
 

@@ -18,8 +18,17 @@ pub const SHIPPED: &[(&str, &str)] = &[
     ("shaders/area.wgsl", include_str!("../../shaders/area.wgsl")),
     ("shaders/ltc.wgsl", include_str!("../../shaders/ltc.wgsl")),
     (
+        "shaders/sampling.wgsl",
+        include_str!("../../shaders/sampling.wgsl"),
+    ),
+    (
         "shaders/area_sampling.wgsl",
         include_str!("../../shaders/area_sampling.wgsl"),
+    ),
+    ("shaders/ibl.wgsl", include_str!("../../shaders/ibl.wgsl")),
+    (
+        "shaders/ibl_bake.wgsl",
+        include_str!("../../shaders/ibl_bake.wgsl"),
     ),
 ];
 

@@ -54,15 +54,16 @@ pub const F16_SUBNORMAL_SPACING: f64 = 1.0 / 16_777_216.0;
 /// Width of an envelope relative to its magnitude: 0 for a single value, ∞ when indeterminate.
 /// An envelope narrower than [`F16_SUBNORMAL_SPACING`] at the exposure that maps `white` to 1.0
 /// counts as 0: f16 cannot tell its ends apart. (`white` is the kernel's scene white for the case:
-/// 1 for a BRDF, a light's own brightness for a light.)
-pub fn relative_width(e: Envelope, white: f64) -> f64 {
+/// 1 for a BRDF, a light's own brightness for a light.) `magnitude` is a floor under the
+/// envelope's own size: a direction's length, so that its components' widths count as angles.
+pub fn relative_width(e: Envelope, white: f64, magnitude: f64) -> f64 {
     if !(e.lo.is_finite() && e.hi.is_finite()) {
         return f64::INFINITY;
     }
     if e.hi - e.lo <= F16_SUBNORMAL_SPACING * white {
         return 0.0;
     }
-    (e.hi - e.lo) / e.lo.abs().max(e.hi.abs())
+    (e.hi - e.lo) / e.lo.abs().max(e.hi.abs()).max(magnitude)
 }
 
 /// The verdicts of one case. Outside the kernel's documented domain stability is not judged, and
@@ -75,6 +76,7 @@ pub fn judge(
     budget: f64,
     in_domain: bool,
     white: f64,
+    relative_to_length: bool,
 ) -> Verdict {
     let determinate = |lo: f64, hi: f64| lo.is_finite() && hi.is_finite();
     let all_determinate = envelope.iter().all(|e| determinate(e.lo, e.hi))
@@ -91,6 +93,12 @@ pub fn judge(
         ulp: 0.0,
         width: 0.0,
     };
+    let magnitude = if relative_to_length {
+        let sqr = |e: &Envelope| e.lo.abs().max(e.hi.abs()).powi(2);
+        envelope.iter().map(sqr).sum::<f64>().sqrt()
+    } else {
+        0.0
+    };
     for c in 0..gpu.len() {
         let g = gpu[c] as f64;
         let e = envelope[c];
@@ -101,7 +109,7 @@ pub fn judge(
         let (m, r) = (math[c], reference[c]);
         let determinate = |i: Interval| i.lo.is_finite() && i.hi.is_finite();
         v.correctness &= determinate(m) && determinate(r) && m.lo <= r.hi && r.lo <= m.hi;
-        let w = relative_width(e, white);
+        let w = relative_width(e, white, magnitude);
         v.width = v.width.max(w);
         v.stability &= !indet && w <= budget;
         let exact = 0.5 * (r.lo + r.hi);

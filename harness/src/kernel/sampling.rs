@@ -12,6 +12,7 @@ const SAMPLING: &[&str] = &[
     "common.wgsl",
     "brdf.wgsl",
     "area.wgsl",
+    "sampling.wgsl",
     "area_sampling.wgsl",
 ];
 

@@ -1,0 +1,74 @@
+//! The kernels of shaders/ibl.wgsl and shaders/ibl_bake.wgsl.
+#![allow(non_snake_case)]
+
+use super::{cat, v3, Domain, Kernel, F, V};
+use crate::cases::Geometry;
+use cpu_ref::ibl::*;
+use cpu_ref::ibl_bake::*;
+
+const IBL: &[&str] = &["common.wgsl", "ibl.wgsl"];
+const IBL_BAKE: &[&str] = &["common.wgsl", "brdf.wgsl", "sampling.wgsl", "ibl_bake.wgsl"];
+
+/// Hammersley points per texel in the checks (the same loop runs at the bake's 1024 or more).
+pub const DFG_CHECK_SAMPLES: f32 = 16.0;
+
+/// The mirror direction r = 2 ⟨n·v⟩ n − v, rounded once to f32 from f64.
+fn mirror(g: &Geometry) -> [f32; 3] {
+    let NoV = (0..3).map(|i| g.n[i] as f64 * g.v[i] as f64).sum::<f64>();
+    [0, 1, 2].map(|i| (2.0 * NoV * g.n[i] as f64 - g.v[i] as f64) as f32)
+}
+
+const VIEW_ABOVE: Domain = Domain {
+    contains: |_, g| g.NoV > 0.0,
+    describe: "⟨n·v⟩ > 0",
+};
+
+/// Every kernel of ibl.wgsl and ibl_bake.wgsl.
+pub fn ibl_kernels() -> Vec<Kernel> {
+    vec![
+        Kernel {
+            name: "specular_dominant_direction",
+            files: IBL,
+            params: &[("n", V), ("r", V), ("a", F)],
+            result: V,
+            args: |g| cat(&[&g.n, &mirror(g), &[g.a]]),
+            twin: twin!(|a| specular_dominant_direction(v3(a, 0), v3(a, 3), a[6])),
+            relative_to_length: true,
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "ibl_specular",
+            files: IBL,
+            params: &[("ld", V), ("dfg1", F), ("dfg2", F), ("f0", V), ("f90", F)],
+            result: V,
+            // LD = the base colour (a radiance in [0, 1]); (DFG1, DFG2) = ((1 − Fc) E, Fc E) with
+            // Fc = (1 − ⟨n·v⟩)⁵ and E = ⟨n·l⟩ standing for the albedo: any split of an albedo in
+            // [0, 1] is a table entry.
+            args: |g| {
+                let Fc = (1.0 - g.NoV.max(0.0)).powi(5);
+                cat(&[
+                    &g.base_color,
+                    &[(1.0 - Fc) * g.NoL.max(0.0), Fc * g.NoL.max(0.0)],
+                    &g.f0,
+                    &[g.f90],
+                ])
+            },
+            twin: twin!(|a| ibl_specular(v3(a, 0), a[3], a[4], v3(a, 5), a[8])),
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "dfg_integrals",
+            files: IBL_BAKE,
+            params: &[("NoV", F), ("perceptual_roughness", F), ("sample_count", F)],
+            result: V,
+            args: |g| vec![g.NoV, g.r, DFG_CHECK_SAMPLES],
+            twin: twin!(|a| dfg_integrals(a[0], a[1], a[2])),
+            defined: VIEW_ABOVE,
+            // DFG1 and DFG2 are shares of one albedo, f0 DFG1 + f90 DFG2 (DFG1 + DFG2 for a white
+            // metal): DFG2 (1e-4 as ⟨n·v⟩ → 1) has only its absolute error to give, which that sum
+            // dilutes. Burley's albedo, the third, is of the same size.
+            relative_to_length: true,
+            ..Kernel::DEFAULTS
+        },
+    ]
+}

@@ -1,0 +1,60 @@
+// The bakes of image based lighting, as functions of one texel each so that the GPU bake and its
+// checks run the same code: the split sum's pre-integrated DFG terms (Karis 2013, "Real Shading
+// in Unreal Engine 4"; Frostbite section 4.9.2, listing 24). Estimates are deterministic
+// quadratures over the Hammersley set, in the frame where n = +z and v lies in the xz-plane.
+// Needs common.wgsl, brdf.wgsl and sampling.wgsl.
+
+// A GGX half vector for the sample point u, and the weight its azimuth carries: <n.h> by
+// inverting GGX's distribution of it (Walter et al. 2007, eq. 35: pdf(h) = D(h) <n.h>), with
+// sin^2 = a^2 u.x / (1 + (a^2 - 1) u.x) computed directly, not as 1 - cos^2, which cancels at
+// small a. circle_point's azimuth is not uniform: w = (d phi / dy) / (2 pi) re-weights it.
+fn ggx_half_vector(u: vec2<f32>, a: f32) -> vec4<f32> {
+    let q = 1.0 / (1.0 + (a * a - 1.0) * u.x);
+    let cos_theta = sqrt((1.0 - u.x) * q);
+    let sin_theta = sqrt(a * a * u.x * q);
+    let phi = circle_point(u.y);
+    return vec4<f32>(sin_theta * phi.x, sin_theta * phi.y, cos_theta, phi.z * (0.5 * INV_PI));
+}
+
+// A cosine-distributed direction (pdf <n.l> / pi) for the sample point u, and its azimuth's
+// weight as above: sin^2 theta = u.x (Malley's method).
+fn cosine_direction(u: vec2<f32>) -> vec4<f32> {
+    let sin_theta = sqrt(u.x);
+    let phi = circle_point(u.y);
+    return vec4<f32>(sin_theta * phi.x, sin_theta * phi.y, sqrt(1.0 - u.x), phi.z * (0.5 * INV_PI));
+}
+
+// The three integrals the split sum pre-integrates, for <n.v> = NoV and roughness r:
+// x = DFG1 = integral of (1 - Fc) V D <n.l>, y = DFG2 = integral of Fc V D <n.l>, Fc = (1 - <l.h>)^5
+// (so that the specular albedo is f0 DFG1 + f90 DFG2), and z = the integral of Fd_Burley <n.l>
+// (the renormalized Burley albedo). Specular by GGX importance sampling, where the estimator
+// V D <n.l> / pdf(l) = 4 V <n.l> <v.h> / <n.h> (pdf(l) = D <n.h> / (4 <v.h>)); diffuse by cosine
+// sampling, where Fd <n.l> / pdf = pi Fd. sample_count points each, and the sum divided by the
+// sum of the azimuths' weights, not by their count: that ratio makes the azimuth's quadrature
+// exact for an integrand that does not depend on it (r = 0 gives 1 - Fc exactly).
+fn dfg_integrals(NoV: f32, perceptual_roughness: f32, sample_count: f32) -> vec3<f32> {
+    let a = perceptual_roughness * perceptual_roughness;
+    // sin = sqrt((1 - NoV)(1 + NoV)): 1 - NoV is exact (Sterbenz), 1 - NoV^2 would cancel.
+    let v = vec3<f32>(sqrt((1.0 - NoV) * (1.0 + NoV)), 0.0, NoV);
+    let n = u32(sample_count);
+    var dfg = vec3<f32>(0.0);
+    var weight_sum = 0.0;
+    for (var i = 0u; i < n; i++) {
+        let u = hammersley(i, n);
+        let h = ggx_half_vector(u, a);
+        weight_sum += h.w;
+        let VoH = dot(v, h.xyz);
+        let NoL = 2.0 * VoH * h.z - NoV;
+        if (NoL > 0.0 && VoH > 0.0) {
+            let specular = 4.0 * V_SmithGGXCorrelated(NoV, NoL, a) * NoL * VoH / h.z * h.w;
+            // 1 - <v.h> = |v - h|^2 / 2 for unit vectors: no cancellation as h nears v.
+            let d = v - h.xyz;
+            dfg.x += one_minus_pow5_complement(VoH) * specular;
+            dfg.y += pow5(0.5 * dot(d, d)) * specular;
+        }
+        let l = cosine_direction(u);
+        let LoH = sqrt(0.5 + 0.5 * dot(v, l.xyz));
+        dfg.z += PI * Fd_Burley(NoV, l.z, LoH, perceptual_roughness) * l.w;
+    }
+    return dfg / weight_sum;
+}
