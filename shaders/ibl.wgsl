@@ -17,3 +17,19 @@ fn specular_dominant_direction(n: vec3<f32>, r: vec3<f32>, a: f32) -> vec3<f32> 
 fn ibl_specular(ld: vec3<f32>, dfg1: f32, dfg2: f32, f0: vec3<f32>, f90: f32) -> vec3<f32> {
     return ld * (f0 * dfg1 + f90 * dfg2);
 }
+
+// Irradiance E(n) = integral of L <n.l>+ from the environment's first nine spherical-harmonic
+// coefficients c0..c8 (bands 0-2 in the order Y00, Y1-1, Y10, Y11, Y2-2, Y2-1, Y20, Y21, Y22,
+// projected by ibl_bake): Ramamoorthi & Hanrahan 2001, eq. 7, the cosine lobe's band factors pi,
+// 2 pi / 3 and pi / 4 times the real basis of their eq. 3, each product one constant:
+// pi sqrt(1 / 4pi), (2pi / 3) sqrt(3 / 4pi), (pi / 4) sqrt(15 / 4pi), (pi / 4) sqrt(5 / 16pi),
+// (pi / 4) sqrt(15 / 16pi). (Written as products of rounded factors, they would fold to f32 with
+// the factors' errors compounded.) A shader passes the entries of its uniform array; Lambert's
+// diffuse radiance is then albedo E / pi.
+fn irradiance_sh9(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, c4: vec3<f32>, c5: vec3<f32>, c6: vec3<f32>, c7: vec3<f32>, c8: vec3<f32>) -> vec3<f32> {
+    let band0 = 0.8862269255 * c0;
+    let band1 = 1.0233267079 * (n.y * c1 + n.z * c2 + n.x * c3);
+    let band2 = 0.8580855308 * (n.x * n.y * c4 + n.y * n.z * c5 + n.x * n.z * c7)
+        + 0.2477079561 * (3.0 * n.z * n.z - 1.0) * c6 + 0.4290427654 * (n.x * n.x - n.y * n.y) * c8;
+    return band0 + band1 + band2;
+}

@@ -58,3 +58,34 @@ fn dfg_integrals(NoV: f32, perceptual_roughness: f32, sample_count: f32) -> vec3
     }
     return dfg / weight_sum;
 }
+
+// Prefiltered radiance LD: the environment seen through the GGX lobe of roughness r around the
+// direction n, with the view along n as the split sum assumes (v = n = the mirror direction;
+// Karis 2013): the sum of L(l) <n.l> over GGX-sampled l, divided by the sum of <n.l>. Filtered
+// importance sampling (Krivanek & Colbert 2008): each sample reads the level whose texels
+// subtend its share of the lobe, lod = 0.5 log2(Omega_s / Omega_p) with Omega_s = 1 / (N pdf)
+// and Omega_p = 4 pi / (6 w^2) at level 0. With v = n, pdf(l) = D(h) / 4, and D at the sampled h
+// is 1 / (pi a^2 q^2), q = 1 / (1 + (a^2 - 1) u.x) as in ggx_half_vector, so that
+// lod = log2(a q w sqrt(6 / N)). For r > 0: at r = 0, LD is the environment itself.
+fn prefiltered_radiance(environment: texture_cube<f32>, environment_sampler: sampler, n: vec3<f32>, perceptual_roughness: f32, sample_count: f32) -> vec3<f32> {
+    let a = perceptual_roughness * perceptual_roughness;
+    let lod_scale = a * f32(textureDimensions(environment).x) * sqrt(6.0 / sample_count);
+    let t1 = orthonormal_tangent(n);
+    let t2 = cross(n, t1);
+    let count = u32(sample_count);
+    var radiance = vec3<f32>(0.0);
+    var weight = 0.0;
+    for (var i = 0u; i < count; i++) {
+        let u = hammersley(i, count);
+        let h = ggx_half_vector(u, a);
+        let NoL = 2.0 * h.z * h.z - 1.0;
+        if (NoL > 0.0) {
+            let l = 2.0 * h.z * (h.x * t1 + h.y * t2 + h.z * n) - n;
+            let q = 1.0 / (1.0 + (a * a - 1.0) * u.x);
+            let lod = max(log2(lod_scale * q), 0.0);
+            radiance += textureSampleLevel(environment, environment_sampler, l, lod).rgb * NoL * h.w;
+            weight += NoL * h.w;
+        }
+    }
+    return radiance / weight;
+}

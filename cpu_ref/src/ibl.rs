@@ -3,6 +3,7 @@
 
 use crate::real::Real;
 use crate::vec3::Vec3;
+use std::f64::consts::PI;
 
 /// Frostbite's dominant direction of the GGX lobe (listing 22): lerp(n, r, s (√s + α)), s = 1 − α.
 pub fn specular_dominant_direction<R: Real>(n: Vec3<R>, r: Vec3<R>, a: R) -> Vec3<R> {
@@ -19,4 +20,56 @@ pub fn ibl_specular<R: Real>(ld: Vec3<R>, dfg1: R, dfg2: R, f0: Vec3<R>, f90: R)
         ld.y * albedo(f0.y),
         ld.z * albedo(f0.z),
     )
+}
+
+/// The real spherical harmonics of bands 0–2 at a unit direction (Ramamoorthi & Hanrahan 2001,
+/// eq. 3), in the order Y00, Y1−1, Y10, Y11, Y2−2, Y2−1, Y20, Y21, Y22.
+pub fn sh9_basis<R: Real>(d: Vec3<R>) -> [R; 9] {
+    let (x, y, z) = (d.x, d.y, d.z);
+    let k1 = R::c(0.5 * (3.0 / PI).sqrt());
+    let k2 = R::c(0.5 * (15.0 / PI).sqrt());
+    [
+        R::c(0.5 / PI.sqrt()),
+        k1 * y,
+        k1 * z,
+        k1 * x,
+        k2 * x * y,
+        k2 * y * z,
+        R::c(0.25 * (5.0 / PI).sqrt()) * (R::c(3.0) * z * z - R::one()),
+        k2 * x * z,
+        R::c(0.25 * (15.0 / PI).sqrt()) * (x * x - y * y),
+    ]
+}
+
+/// E(n) = Σ Âₗ Lₗₘ Yₗₘ(n) with the cosine lobe's band factors Â = (π, 2π/3, π/4)
+/// (Ramamoorthi & Hanrahan 2001, eqs. 7–8).
+#[allow(clippy::too_many_arguments)]
+pub fn irradiance_sh9<R: Real>(
+    n: Vec3<R>,
+    c0: Vec3<R>,
+    c1: Vec3<R>,
+    c2: Vec3<R>,
+    c3: Vec3<R>,
+    c4: Vec3<R>,
+    c5: Vec3<R>,
+    c6: Vec3<R>,
+    c7: Vec3<R>,
+    c8: Vec3<R>,
+) -> Vec3<R> {
+    let y = sh9_basis(n);
+    let band = [
+        PI,
+        2.0 * PI / 3.0,
+        2.0 * PI / 3.0,
+        2.0 * PI / 3.0,
+        PI / 4.0,
+        PI / 4.0,
+        PI / 4.0,
+        PI / 4.0,
+        PI / 4.0,
+    ];
+    let c = [c0, c1, c2, c3, c4, c5, c6, c7, c8];
+    (0..9).fold(Vec3::new(R::zero(), R::zero(), R::zero()), |e, k| {
+        e + c[k].scale(R::c(band[k]) * y[k])
+    })
 }

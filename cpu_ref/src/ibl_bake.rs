@@ -4,10 +4,12 @@
 //! Burley albedo ∫ Fd ⟨n·l⟩ dl, here as quadratures over the Hammersley set.
 #![allow(non_snake_case)]
 
-use crate::brdf::{Fd_Burley, V_SmithGGXCorrelated};
+use crate::brdf::{Fd_Burley, V_SmithGGXCorrelated, D_GGX};
+use crate::cubemap::{face_direction, normalize, texel_solid_angle, Cubemap};
+use crate::ibl::sh9_basis;
 use crate::real::Real;
-use crate::sampling::{circle_point, hammersley};
-use crate::vec3::{dot, Vec3};
+use crate::sampling::{circle_point, hammersley, orthonormal_tangent};
+use crate::vec3::{cross, dot, Vec3};
 use std::f64::consts::PI;
 
 /// A GGX half vector for the point (ξ, y), and the weight of its azimuth. GGX's ⟨n·h⟩ has
@@ -61,4 +63,116 @@ pub fn dfg_integrals<R: Real>(NoV: R, perceptual_roughness: R, sample_count: R) 
         dfg.z = dfg.z + R::c(PI) * Fd_Burley(NoV, l.z, LoH, perceptual_roughness) * w;
     }
     dfg.scale(R::one() / weight_sum)
+}
+
+/// The GGX lobe's samples for prefiltered radiance around n (v = n): each direction lₖ, the level
+/// filtered importance sampling reads it at (Křivánek & Colbert 2008: ½ log₂(Ωs/Ωp), Ωs =
+/// 1/(N pdf(l)) the sample's share of the lobe, pdf(l) = D(h)/4 when v = n, Ωp = 4π/(6w²) a
+/// level-0 texel's mean solid angle), and its weight ⟨n·lₖ⟩ times its azimuth's. For r > 0.
+fn lobe_samples(
+    n: [f64; 3],
+    perceptual_roughness: f64,
+    sample_count: f64,
+    face_width: usize,
+) -> Vec<([f64; 3], f64, f64)> {
+    let a = perceptual_roughness * perceptual_roughness;
+    let w = face_width as f64;
+    let nv = Vec3::new(n[0], n[1], n[2]);
+    let t1 = orthonormal_tangent(nv);
+    let t2 = cross(nv, t1);
+    let count = sample_count as u32;
+    (0..count)
+        .filter_map(|i| {
+            let u = hammersley::<f64>(i, count);
+            let (h, azimuth_weight) = ggx_half_vector(u, a);
+            let NoL = 2.0 * h.z * h.z - 1.0;
+            if NoL <= 0.0 {
+                return None;
+            }
+            let l = (t1.scale(h.x) + t2.scale(h.y) + nv.scale(h.z)).scale(2.0 * h.z) - nv;
+            let omega_s = 4.0 / (sample_count * D_GGX(h.z, a));
+            let omega_p = 4.0 * PI / (6.0 * w * w);
+            let lod = (0.5 * (omega_s / omega_p).log2()).max(0.0);
+            Some((l.to_array(), lod, NoL * azimuth_weight))
+        })
+        .collect()
+}
+
+/// Prefiltered radiance LD(n, r) = Σ L(lₖ) ⟨n·lₖ⟩ / Σ ⟨n·lₖ⟩ over GGX-sampled lₖ with v = n
+/// (Karis 2013), each lₖ read as the device filters the environment (`Cubemap::sample_level`) at
+/// the level filtered importance sampling picks. For r > 0.
+pub fn prefiltered_radiance(
+    environment: &Cubemap,
+    n: [f64; 3],
+    perceptual_roughness: f64,
+    sample_count: f64,
+) -> [f64; 3] {
+    let samples = lobe_samples(
+        n,
+        perceptual_roughness,
+        sample_count,
+        environment.face_width(),
+    );
+    let weight: f64 = samples.iter().map(|s| s.2).sum();
+    let mut radiance = [0.0; 3];
+    for &(l, lod, k) in &samples {
+        let L = environment.sample_level(l, lod);
+        (0..3).for_each(|c| radiance[c] += L[c] * k / weight);
+    }
+    radiance
+}
+
+/// How far a device's f32 evaluation of `prefiltered_radiance` may lie from this f64 one, per
+/// channel: the weighted mean of each fetch's filtering error (`Cubemap::filtering_error` with the
+/// device's precision bits; the lod carries log2's 2⁻²¹ and a few ULP), each fetch moved by its
+/// direction's f32 error (≈ 16u, times the face width in texels, times twice the footprint's
+/// range), and the f32 sums: N u relative to the largest term per unit weight, plus 8u for the
+/// products and the final division.
+pub fn prefiltered_radiance_error_bound(
+    environment: &Cubemap,
+    n: [f64; 3],
+    perceptual_roughness: f64,
+    sample_count: f64,
+    sub_texel_bits: u32,
+    mipmap_bits: u32,
+) -> [f64; 3] {
+    const U: f64 = f32::EPSILON as f64 / 2.0;
+    let w = environment.face_width() as f64;
+    let samples = lobe_samples(n, perceptual_roughness, sample_count, w as usize);
+    let weight: f64 = samples.iter().map(|s| s.2).sum();
+    let mut bound = [0.0; 3];
+    let mut largest = [0f64; 3];
+    for &(l, lod, k) in &samples {
+        let lod_error = 2f64.powi(-21) + 4.0 * U * lod.abs();
+        let e = environment.filtering_error(l, lod, sub_texel_bits, mipmap_bits, lod_error);
+        let moved = environment.filtering_error(l, lod, 0, 64, 0.0);
+        let L = environment.sample_level(l, lod);
+        for c in 0..3 {
+            bound[c] += (e[c] + 16.0 * U * w * moved[c]) * k / weight;
+            largest[c] = largest[c].max(L[c].abs() * k / weight);
+        }
+    }
+    let total = sample_count * U + 8.0 * U;
+    [0, 1, 2].map(|c| bound[c] + total * largest[c] * sample_count)
+}
+
+/// The environment's projection onto the nine spherical harmonics of bands 0–2: Lₗₘ = ∫ L Yₗₘ dω
+/// as the sum over level-0 texels of L Yₗₘ(centre) times the texel's exact solid angle.
+pub fn project_sh9(environment: &Cubemap) -> [[f64; 3]; 9] {
+    let level = &environment.levels[0];
+    let w = level.width;
+    let mut c = [[0.0; 3]; 9];
+    for (face, texels) in level.faces.iter().enumerate() {
+        for (k, t) in texels.iter().enumerate() {
+            let (i, j) = (k % w, k / w);
+            let centre = |x: usize| (x as f64 + 0.5) / w as f64;
+            let d = normalize(face_direction(face, centre(i), centre(j)));
+            let y = sh9_basis(Vec3::new(d[0], d[1], d[2]));
+            let omega = texel_solid_angle(w, i, j);
+            for (m, ym) in y.iter().enumerate() {
+                (0..3).for_each(|ch| c[m][ch] += t[ch] as f64 * ym * omega);
+            }
+        }
+    }
+    c
 }

@@ -5,6 +5,7 @@
 pub mod area;
 pub mod area_sampling;
 pub mod brdf;
+pub mod cubemap;
 pub mod ibl;
 pub mod ibl_bake;
 pub mod ltc;

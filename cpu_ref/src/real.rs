@@ -402,7 +402,7 @@ mod iv {
     /// Whether x·y is exact: few enough significant bits, and a normal (or zero) result.
     fn product_is_exact(x: f64, y: f64) -> bool {
         let p = (x * y).abs();
-        (p == 0.0 || (p >= f64::MIN_POSITIVE && p < INF))
+        (p == 0.0 || (f64::MIN_POSITIVE..INF).contains(&p))
             && x.is_finite()
             && y.is_finite()
             && (x == 0.0 || x.abs() >= f64::MIN_POSITIVE)

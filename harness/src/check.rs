@@ -69,17 +69,28 @@ pub fn reflect(kernel: &Kernel, program: &Program) -> Result<Reflected, PrepareE
     Ok(r)
 }
 
+/// The program with the generated wrapper of one reflected function, compiled for the GPU.
+pub fn compile_wrapper(
+    program: &Program,
+    reflected: &Reflected,
+    name: &str,
+    gpu: &Gpu,
+) -> Result<(GpuKernel, String), PrepareError> {
+    let wgsl = format!("{}{}", program.source.text, reflected.wrapper(name));
+    let g = gpu
+        .compile_kernel(
+            &wgsl,
+            reflected.in_stride(),
+            reflected.out_stride(),
+            reflected.samples_cube(),
+        )
+        .map_err(|e| PrepareError(format!("{name}: the GPU wrapper did not compile: {e}")))?;
+    Ok((g, wgsl))
+}
+
 pub fn prepare(kernel: Kernel, program: &Program, gpu: &Gpu) -> Result<Prepared, PrepareError> {
     let reflected = reflect(&kernel, program)?;
-    let wgsl = format!("{}{}", program.source.text, reflected.wrapper(kernel.name));
-    let g = gpu
-        .compile_kernel(&wgsl, reflected.in_stride(), reflected.out_stride())
-        .map_err(|e| {
-            PrepareError(format!(
-                "{}: the GPU wrapper did not compile: {e}",
-                kernel.name
-            ))
-        })?;
+    let (g, wgsl) = compile_wrapper(program, &reflected, kernel.name, gpu)?;
     Ok(Prepared {
         kernel,
         reflected,

@@ -2,6 +2,7 @@
 
 use crate::gpu::Gpu;
 use crate::shader::WRAPPER_WORKGROUP;
+use crate::texture::CubeTexture;
 use wgpu::util::DeviceExt;
 
 /// A compiled kernel wrapper: its pipeline and how many f32 it reads and writes per case.
@@ -10,6 +11,8 @@ pub struct GpuKernel {
     layout: wgpu::BindGroupLayout,
     pub in_stride: usize,
     pub out_stride: usize,
+    /// The wrapper binds a cube texture and its sampler (bindings 3 and 4).
+    pub samples_cube: bool,
 }
 
 /// Buffers kept on the device between dispatches (for kernel-only throughput).
@@ -31,6 +34,7 @@ impl Gpu {
         wgsl: &str,
         in_stride: usize,
         out_stride: usize,
+        samples_cube: bool,
     ) -> Result<GpuKernel, String> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         // An explicit layout, so a kernel without arguments may leave its input binding unused.
@@ -44,15 +48,36 @@ impl Gpu {
             },
             count: None,
         };
+        let mut entries = vec![
+            entry(0, wgpu::BufferBindingType::Storage { read_only: true }),
+            entry(1, wgpu::BufferBindingType::Storage { read_only: false }),
+            entry(2, wgpu::BufferBindingType::Uniform),
+        ];
+        if samples_cube {
+            let resource = |binding: u32, ty: wgpu::BindingType| wgpu::BindGroupLayoutEntry {
+                binding,
+                visibility: wgpu::ShaderStages::COMPUTE,
+                ty,
+                count: None,
+            };
+            entries.push(resource(
+                3,
+                wgpu::BindingType::Texture {
+                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                    view_dimension: wgpu::TextureViewDimension::Cube,
+                    multisampled: false,
+                },
+            ));
+            entries.push(resource(
+                4,
+                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+            ));
+        }
         let layout = self
             .device
             .create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
                 label: Some("pbrcheck kernel"),
-                entries: &[
-                    entry(0, wgpu::BufferBindingType::Storage { read_only: true }),
-                    entry(1, wgpu::BufferBindingType::Storage { read_only: false }),
-                    entry(2, wgpu::BufferBindingType::Uniform),
-                ],
+                entries: &entries,
             });
         let pipeline_layout = self
             .device
@@ -85,6 +110,7 @@ impl Gpu {
             layout,
             in_stride,
             out_stride,
+            samples_cube,
         })
     }
 
@@ -109,6 +135,17 @@ impl Gpu {
     }
 
     pub fn resident(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Resident {
+        self.resident_with(k, input, cases, None)
+    }
+
+    /// Buffers for `cases` cases, and the cube texture a sampling kernel reads.
+    pub fn resident_with(
+        &self,
+        k: &GpuKernel,
+        input: &[f32],
+        cases: usize,
+        cube: Option<&CubeTexture>,
+    ) -> Resident {
         let input_buf = self
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -130,23 +167,34 @@ impl Gpu {
                 contents: bytemuck::cast_slice(&[cases as u32, 0, 0, 0]),
                 usage: wgpu::BufferUsages::UNIFORM,
             });
+        let mut entries = vec![
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: input_buf.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: output.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 2,
+                resource: count.as_entire_binding(),
+            },
+        ];
+        if let (true, Some(c)) = (k.samples_cube, cube) {
+            entries.push(wgpu::BindGroupEntry {
+                binding: 3,
+                resource: wgpu::BindingResource::TextureView(&c.view),
+            });
+            entries.push(wgpu::BindGroupEntry {
+                binding: 4,
+                resource: wgpu::BindingResource::Sampler(&c.sampler),
+            });
+        }
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: None,
             layout: &k.layout,
-            entries: &[
-                wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: input_buf.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 1,
-                    resource: output.as_entire_binding(),
-                },
-                wgpu::BindGroupEntry {
-                    binding: 2,
-                    resource: count.as_entire_binding(),
-                },
-            ],
+            entries: &entries,
         });
         Resident {
             input: input_buf,
@@ -199,13 +247,24 @@ impl Gpu {
     /// Run `cases` cases whose f32 arguments are packed `in_stride` per case; returns
     /// `out_stride` f32 per case. Splits into as many dispatches as the limits need.
     pub fn run(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Vec<f32> {
+        self.run_with(k, input, cases, None)
+    }
+
+    /// `run` for a kernel that samples a cube texture.
+    pub fn run_with(
+        &self,
+        k: &GpuKernel,
+        input: &[f32],
+        cases: usize,
+        cube: Option<&CubeTexture>,
+    ) -> Vec<f32> {
         let chunk = self.max_cases_per_dispatch(k);
         let mut out = Vec::with_capacity(cases * k.out_stride);
         let mut start = 0;
         while start < cases {
             let n = chunk.min(cases - start);
             let slice = &input[start * k.in_stride..(start + n) * k.in_stride];
-            let r = self.resident(k, slice, n);
+            let r = self.resident_with(k, slice, n, cube);
             self.dispatch_resident(k, &r, 1);
             out.extend(self.read_back(&r, k));
             start += n;

@@ -16,6 +16,10 @@ pub struct AdapterReport {
     pub max_storage_buffer_binding_size: u64,
     pub max_compute_workgroups_per_dimension: u32,
     pub max_compute_invocations_per_workgroup: u32,
+    /// Vulkan's filtering precision: the bits of a bilinear weight (subTexelPrecisionBits) and of
+    /// the blend between mip levels (mipmapPrecisionBits), as the driver reports them.
+    pub sub_texel_precision_bits: Option<u32>,
+    pub mipmap_precision_bits: Option<u32>,
 }
 
 pub struct Gpu {
@@ -23,6 +27,8 @@ pub struct Gpu {
     pub queue: wgpu::Queue,
     pub info: wgpu::AdapterInfo,
     pub limits: wgpu::Limits,
+    /// (subTexelPrecisionBits, mipmapPrecisionBits) of a Vulkan adapter.
+    pub filter_precision: Option<(u32, u32)>,
 }
 
 /// No usable adapter: the CLI exits 3 with this text.
@@ -91,8 +97,16 @@ impl Gpu {
         };
         let info = adapter.get_info();
         let limits = adapter.limits();
+        // SAFETY: only reads the physical device's properties; nothing is created or destroyed.
+        let filter_precision = unsafe { adapter.as_hal::<wgpu::hal::api::Vulkan>() }.map(|a| {
+            let l = a.physical_device_capabilities().properties().limits;
+            (l.sub_texel_precision_bits, l.mipmap_precision_bits)
+        });
+        // Filtering f32 textures, for HDR environments, where the adapter offers it.
+        let features = adapter.features() & wgpu::Features::FLOAT32_FILTERABLE;
         let (device, queue) = pollster::block_on(adapter.request_device(&wgpu::DeviceDescriptor {
             label: Some("pbrcheck"),
+            required_features: features,
             required_limits: limits.clone(),
             ..Default::default()
         }))
@@ -107,6 +121,7 @@ impl Gpu {
             queue,
             info,
             limits,
+            filter_precision,
         })
     }
 
@@ -124,6 +139,8 @@ impl Gpu {
             max_compute_invocations_per_workgroup: self
                 .limits
                 .max_compute_invocations_per_workgroup,
+            sub_texel_precision_bits: self.filter_precision.map(|p| p.0),
+            mipmap_precision_bits: self.filter_precision.map(|p| p.1),
         }
     }
 }

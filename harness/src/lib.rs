@@ -2,12 +2,15 @@
 //! naga interpreter, batched dispatch, verdicts, cases and reports.
 
 pub mod approximation;
+pub mod bake;
 pub mod cases;
 pub mod check;
 pub mod dispatch;
+pub mod environment;
 pub mod gpu;
 pub mod interp;
 pub mod kernel;
 pub mod report;
 pub mod shader;
+pub mod texture;
 pub mod verdict;

@@ -68,6 +68,7 @@ pub fn relative_width(e: Envelope, white: f64, magnitude: f64) -> f64 {
 
 /// The verdicts of one case. Outside the kernel's documented domain stability is not judged, and
 /// a case whose envelope or intervals are indeterminate there is not judged at all.
+#[allow(clippy::too_many_arguments)]
 pub fn judge(
     gpu: &[f32],
     envelope: &[Envelope],

@@ -2,6 +2,7 @@
 //! estimate.
 
 pub mod albedo;
+pub mod environment;
 pub mod lights;
 pub mod quadrature;
 pub mod sampling;

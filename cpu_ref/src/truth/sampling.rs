@@ -202,21 +202,22 @@ impl SphericalRectangle {
     }
 }
 
+/// Mean and standard error of n draws (for the truth modules' tests).
+#[cfg(test)]
+pub(crate) fn mean_se(n: usize, mut draw: impl FnMut() -> f64) -> (f64, f64) {
+    let (mut s, mut s2) = (0.0, 0.0);
+    for _ in 0..n {
+        let x = draw();
+        s += x;
+        s2 += x * x;
+    }
+    let m = s / n as f64;
+    (m, ((s2 / n as f64 - m * m).max(0.0) / n as f64).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Mean and standard error of n draws.
-    fn mean_se(n: usize, mut draw: impl FnMut() -> f64) -> (f64, f64) {
-        let (mut s, mut s2) = (0.0, 0.0);
-        for _ in 0..n {
-            let x = draw();
-            s += x;
-            s2 += x * x;
-        }
-        let m = s / n as f64;
-        (m, ((s2 / n as f64 - m * m).max(0.0) / n as f64).sqrt())
-    }
 
     // Tolerances are 4 standard errors of the estimates compared (a normal tail of 6e-5; the
     // seeds are fixed, so a pass is reproducible).

@@ -5,6 +5,7 @@ use super::{cat, v3, Domain, Kernel, F, V};
 use crate::cases::Geometry;
 use cpu_ref::ibl::*;
 use cpu_ref::ibl_bake::*;
+use std::sync::OnceLock;
 
 const IBL: &[&str] = &["common.wgsl", "ibl.wgsl"];
 const IBL_BAKE: &[&str] = &["common.wgsl", "brdf.wgsl", "sampling.wgsl", "ibl_bake.wgsl"];
@@ -22,6 +23,30 @@ const VIEW_ABOVE: Domain = Domain {
     contains: |_, g| g.NoV > 0.0,
     describe: "⟨n·v⟩ > 0",
 };
+
+/// The nine spherical-harmonic coefficients of the shipped courtyard map (a real sky, bright
+/// above and dark below), as f32: the irradiance kernel's environment.
+fn courtyard_sh9() -> &'static [f32; 27] {
+    static SH: OnceLock<[f32; 27]> = OnceLock::new();
+    SH.get_or_init(|| {
+        let env = crate::environment::load("courtyard", 32).expect("the shipped map decodes");
+        let c = project_sh9(&env.cube);
+        std::array::from_fn(|k| c[k / 3][k % 3] as f32)
+    })
+}
+
+const SH9_PARAMS: [(&str, crate::shader::Ty); 10] = [
+    ("n", V),
+    ("c0", V),
+    ("c1", V),
+    ("c2", V),
+    ("c3", V),
+    ("c4", V),
+    ("c5", V),
+    ("c6", V),
+    ("c7", V),
+    ("c8", V),
+];
 
 /// Every kernel of ibl.wgsl and ibl_bake.wgsl.
 pub fn ibl_kernels() -> Vec<Kernel> {
@@ -54,6 +79,27 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 ])
             },
             twin: twin!(|a| ibl_specular(v3(a, 0), a[3], a[4], v3(a, 5), a[8])),
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "irradiance_sh9",
+            files: IBL,
+            params: &SH9_PARAMS,
+            result: V,
+            // The normal sweeps the case's light directions.
+            args: |g| cat(&[&g.l, courtyard_sh9()]),
+            twin: twin!(|a| irradiance_sh9(
+                v3(a, 0),
+                v3(a, 3),
+                v3(a, 6),
+                v3(a, 9),
+                v3(a, 12),
+                v3(a, 15),
+                v3(a, 18),
+                v3(a, 21),
+                v3(a, 24),
+                v3(a, 27)
+            )),
             ..Kernel::DEFAULTS
         },
         Kernel {

@@ -1,0 +1,285 @@
+#![allow(non_snake_case)]
+//! The bakes of image based lighting, each the GPU running one function of ibl_bake.wgsl per
+//! texel through the same generated wrapper as every kernel, with its CPU twin beside it: the DFG
+//! table (`dfg_integrals`) and the prefiltered radiance mips (`prefiltered_radiance`); and the
+//! diffuse irradiance as spherical harmonics. Each runs only when something asks for it, and
+//! `cached` keeps its result on disk under a hash of everything it depends on.
+
+use crate::check::{compile_wrapper, PrepareError};
+use crate::gpu::Gpu;
+use crate::shader::Program;
+use cpu_ref::cubemap::{face_direction, normalize, Cubemap, Level};
+use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
+use rayon::prelude::*;
+use std::path::PathBuf;
+
+/// What the DFG table's second coordinate is linear in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+pub enum DfgAxis {
+    /// Perceptual roughness r, as artists set it.
+    Roughness,
+    /// α = r², as the microfacet terms take it.
+    Alpha,
+}
+
+/// The split sum's table: texel (i, j) holds (DFG1, DFG2, Burley albedo) at ⟨n·v⟩ and roughness
+/// coordinates (i + ½)/size and (j + ½)/size (texel centres, where a bilinear fetch returns the
+/// texel exactly).
+#[derive(Clone, Debug)]
+pub struct DfgTable {
+    pub size: usize,
+    pub axis: DfgAxis,
+    pub samples: u32,
+    pub texels: Vec<[f32; 3]>,
+}
+
+impl DfgTable {
+    /// (⟨n·v⟩, r) at the centre of texel (i, j).
+    pub fn texel_centre(size: usize, axis: DfgAxis, i: usize, j: usize) -> (f64, f64) {
+        let c = |k: usize| (k as f64 + 0.5) / size as f64;
+        let r = match axis {
+            DfgAxis::Roughness => c(j),
+            DfgAxis::Alpha => c(j).sqrt(),
+        };
+        (c(i), r)
+    }
+
+    /// The table's texture coordinates of (⟨n·v⟩, r).
+    pub fn coordinates(axis: DfgAxis, NoV: f64, r: f64) -> (f64, f64) {
+        match axis {
+            DfgAxis::Roughness => (NoV, r),
+            DfgAxis::Alpha => (NoV, r * r),
+        }
+    }
+
+    /// A bilinear fetch at (⟨n·v⟩, r) with clamp-to-edge addressing, as a GPU sampler returns it.
+    pub fn lookup(&self, NoV: f64, r: f64) -> [f64; 3] {
+        let (u, v) = Self::coordinates(self.axis, NoV, r);
+        let n = self.size;
+        let (x, y) = (u * n as f64 - 0.5, v * n as f64 - 0.5);
+        let (i, j) = (x.floor(), y.floor());
+        let (fx, fy) = (x - i, y - j);
+        let at = |i: f64, j: f64| {
+            let (i, j) = (
+                i.clamp(0.0, (n - 1) as f64) as usize,
+                j.clamp(0.0, (n - 1) as f64) as usize,
+            );
+            self.texels[j * n + i].map(|x| x as f64)
+        };
+        let (a, b, c, d) = (
+            at(i, j),
+            at(i + 1.0, j),
+            at(i, j + 1.0),
+            at(i + 1.0, j + 1.0),
+        );
+        [0, 1, 2].map(|k| {
+            (a[k] * (1.0 - fx) + b[k] * fx) * (1.0 - fy) + (c[k] * (1.0 - fx) + d[k] * fx) * fy
+        })
+    }
+
+    fn arguments(size: usize, axis: DfgAxis, samples: u32) -> Vec<[f64; 3]> {
+        (0..size * size)
+            .map(|k| {
+                let (NoV, r) = Self::texel_centre(size, axis, k % size, k / size);
+                [NoV, r, samples as f64]
+            })
+            .collect()
+    }
+
+    /// The table baked on the GPU: `dfg_integrals` at every texel centre.
+    pub fn bake_gpu(
+        gpu: &Gpu,
+        program: &Program,
+        size: usize,
+        axis: DfgAxis,
+        samples: u32,
+    ) -> Result<DfgTable, PrepareError> {
+        let k = compile(gpu, program, "dfg_integrals")?;
+        let args: Vec<f32> = Self::arguments(size, axis, samples)
+            .iter()
+            .flat_map(|a| a.map(|x| x as f32))
+            .collect();
+        let out = gpu.run(&k, &args, size * size);
+        let texels = out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+        Ok(DfgTable {
+            size,
+            axis,
+            samples,
+            texels,
+        })
+    }
+
+    /// The same table from the f64 twin, on the CPU's cores.
+    pub fn bake_cpu(size: usize, axis: DfgAxis, samples: u32) -> DfgTable {
+        let texels = Self::arguments(size, axis, samples)
+            .par_iter()
+            .map(|a| {
+                // The GPU's arguments are f32: the twin gets the same values.
+                let [NoV, r, n] = a.map(|x| x as f32 as f64);
+                dfg_integrals(NoV, r, n).to_array().map(|x| x as f32)
+            })
+            .collect();
+        DfgTable {
+            size,
+            axis,
+            samples,
+            texels,
+        }
+    }
+}
+
+fn compile(
+    gpu: &Gpu,
+    program: &Program,
+    name: &str,
+) -> Result<crate::dispatch::GpuKernel, PrepareError> {
+    let reflected = program
+        .reflect(name)
+        .ok_or_else(|| PrepareError(format!("the shader has no function {name}")))?;
+    Ok(compile_wrapper(program, &reflected, name, gpu)?.0)
+}
+
+/// The perceptual roughness level m of `levels` prefiltered levels stands for: linear in r from 0
+/// at level 0 to 1 at the last, so that the run-time lod is r (levels − 1).
+pub fn level_roughness(m: usize, levels: usize) -> f64 {
+    if levels <= 1 {
+        0.0
+    } else {
+        m as f64 / (levels - 1) as f64
+    }
+}
+
+/// Texel-centre directions of a face width × width level, face by face, row by row.
+fn level_directions(width: usize) -> Vec<[f64; 3]> {
+    (0..6 * width * width)
+        .map(|k| {
+            let (face, t) = (k / (width * width), k % (width * width));
+            let c = |x: usize| (x as f64 + 0.5) / width as f64;
+            normalize(face_direction(face, c(t % width), c(t / width)))
+        })
+        .collect()
+}
+
+fn level_from(width: usize, values: &[[f32; 3]]) -> Level {
+    let per_face = width * width;
+    Level {
+        width,
+        faces: std::array::from_fn(|f| values[f * per_face..(f + 1) * per_face].to_vec()),
+    }
+}
+
+/// The prefiltered mips of an environment: level m of width w₀/2ᵐ holds LD at roughness
+/// `level_roughness(m, levels)`, level 0 the environment's own (r = 0 is a plain copy).
+pub fn prefilter_gpu(
+    gpu: &Gpu,
+    program: &Program,
+    environment: &Cubemap,
+    levels: usize,
+    samples: u32,
+) -> Result<Cubemap, PrepareError> {
+    let k = compile(gpu, program, "prefiltered_radiance")?;
+    let texture = gpu.upload_cube(environment).map_err(PrepareError)?;
+    prefilter(environment, levels, |width, r| {
+        let args: Vec<f32> = level_directions(width)
+            .iter()
+            .flat_map(|d| [d[0], d[1], d[2], r, samples as f64].map(|x| x as f32))
+            .collect();
+        let out = gpu.run_with(&k, &args, 6 * width * width, Some(&texture));
+        out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
+    })
+}
+
+/// The same mips from the f64 twin, on the CPU's cores.
+pub fn prefilter_cpu(environment: &Cubemap, levels: usize, samples: u32) -> Cubemap {
+    let out: Result<Cubemap, PrepareError> = prefilter(environment, levels, |width, r| {
+        level_directions(width)
+            .par_iter()
+            .map(|d| {
+                let d = d.map(|x| x as f32 as f64);
+                prefiltered_radiance(environment, d, r as f32 as f64, samples as f64)
+                    .map(|x| x as f32)
+            })
+            .collect()
+    });
+    out.expect("the CPU bake does not fail")
+}
+
+fn prefilter(
+    environment: &Cubemap,
+    levels: usize,
+    mut level: impl FnMut(usize, f64) -> Vec<[f32; 3]>,
+) -> Result<Cubemap, PrepareError> {
+    let levels = levels.clamp(1, environment.levels.len());
+    let mut out = vec![environment.levels[0].clone()];
+    for m in 1..levels {
+        let width = environment.levels[m].width;
+        out.push(level_from(width, &level(width, level_roughness(m, levels))));
+    }
+    Ok(Cubemap { levels: out })
+}
+
+/// Where bakes are kept: $PBRCHECK_CACHE, else ~/.cache/pbrcheck, else the system's temp dir.
+pub fn cache_dir() -> PathBuf {
+    if let Some(d) = std::env::var_os("PBRCHECK_CACHE") {
+        return PathBuf::from(d);
+    }
+    match std::env::var_os("HOME") {
+        Some(h) => PathBuf::from(h).join(".cache").join("pbrcheck"),
+        None => std::env::temp_dir().join("pbrcheck-cache"),
+    }
+}
+
+/// FNV-1a, 64 bits, over everything a bake depends on.
+pub struct Hash(u64);
+
+impl Hash {
+    pub fn new(kind: &str) -> Hash {
+        let mut h = Hash(0xcbf2_9ce4_8422_2325);
+        h.bytes(kind.as_bytes());
+        h
+    }
+    pub fn bytes(&mut self, b: &[u8]) -> &mut Hash {
+        for &x in b {
+            self.0 = (self.0 ^ x as u64).wrapping_mul(0x0100_0000_01b3);
+        }
+        self
+    }
+    pub fn cube(&mut self, c: &Cubemap) -> &mut Hash {
+        for l in &c.levels {
+            self.bytes(&(l.width as u64).to_le_bytes());
+            for f in &l.faces {
+                self.bytes(bytemuck::cast_slice(f));
+            }
+        }
+        self
+    }
+    pub fn hex(&self) -> String {
+        format!("{:016x}", self.0)
+    }
+}
+
+/// The f32s stored under `key`, or `compute`'s, stored there for next time (written to a
+/// temporary name and renamed, so that an interrupted bake leaves nothing half-written). The
+/// flag says whether the cache had it.
+pub fn cached(
+    kind: &str,
+    key: &Hash,
+    compute: impl FnOnce() -> Result<Vec<f32>, PrepareError>,
+) -> Result<(Vec<f32>, bool), PrepareError> {
+    let dir = cache_dir();
+    let path = dir.join(format!("{kind}-{}.f32", key.hex()));
+    if let Ok(bytes) = std::fs::read(&path) {
+        if bytes.len() % 4 == 0 {
+            return Ok((bytemuck::pod_collect_to_vec(&bytes), true));
+        }
+    }
+    let values = compute()?;
+    // A cache that cannot be written only costs the next run its time.
+    if std::fs::create_dir_all(&dir).is_ok() {
+        let tmp = path.with_extension(format!("tmp{}", std::process::id()));
+        if std::fs::write(&tmp, bytemuck::cast_slice::<f32, u8>(&values)).is_ok() {
+            let _ = std::fs::rename(&tmp, &path);
+        }
+    }
+    Ok((values, false))
+}
