@@ -1,6 +1,6 @@
 // The bakes of image based lighting, as functions of one texel each so that the GPU bake and its
 // checks run the same code: the split sum's pre-integrated DFG terms (Karis 2013, "Real Shading
-// in Unreal Engine 4"; Frostbite section 4.9.2, listing 24). Estimates are deterministic
+// in Unreal Engine 4"; Frostbite section 4.9.2, listing 24) and the prefiltered radiance. Estimates are deterministic
 // quadratures over the Hammersley set, in the frame where n = +z and v lies in the xz-plane.
 // Needs common.wgsl, brdf.wgsl and sampling.wgsl.
 
@@ -24,33 +24,62 @@ fn cosine_direction(u: vec2<f32>) -> vec4<f32> {
     return vec4<f32>(sin_theta * phi.x, sin_theta * phi.y, sqrt(1.0 - u.x), phi.z * (0.5 * INV_PI));
 }
 
+// A GGX visible normal for the view v = (sin, 0, cos) and the sample point u, and its azimuth's
+// weight: Heitz 2018 ("Sampling the GGX Distribution of Visible Normals", listing 1) with the
+// disk's angle from circle_point. The view is stretched by a into the hemisphere configuration;
+// there the frame's first tangent (0, 1, 0) is perpendicular to every view in the xz-plane, so
+// no branch is needed; the disk point is squeezed towards the visible half and lifted, then the
+// normal unstretched.
+fn ggx_visible_normal(v: vec3<f32>, u: vec2<f32>, a: f32) -> vec4<f32> {
+    // x * inverseSqrt(dot(x, x)) rather than normalize(x): WGSL's normalize inherits the errors
+    // of x / (1 / inverseSqrt), two more roundings than this.
+    let stretched = vec3<f32>(a * v.x, 0.0, v.z);
+    let vh = stretched * inverseSqrt(dot(stretched, stretched));
+    let t2_axis = vec3<f32>(-vh.z, 0.0, vh.x);
+    let disk = circle_point(u.y);
+    let radius = sqrt(u.x);
+    let t1 = radius * disk.x;
+    let s = 0.5 * (1.0 + vh.z);
+    let t2 = (1.0 - s) * sqrt(1.0 - t1 * t1) + s * radius * disk.y;
+    let lift = sqrt(max(0.0, 1.0 - t1 * t1 - t2 * t2));
+    let nh = vec3<f32>(0.0, t1, 0.0) + t2 * t2_axis + lift * vh;
+    let unstretched = vec3<f32>(a * nh.x, a * nh.y, max(nh.z, 0.0));
+    let h = unstretched * inverseSqrt(dot(unstretched, unstretched));
+    return vec4<f32>(h, disk.z * (0.5 * INV_PI));
+}
+
 // The three integrals the split sum pre-integrates, for <n.v> = NoV and roughness r:
 // x = DFG1 = integral of (1 - Fc) V D <n.l>, y = DFG2 = integral of Fc V D <n.l>, Fc = (1 - <l.h>)^5
 // (so that the specular albedo is f0 DFG1 + f90 DFG2), and z = the integral of Fd_Burley <n.l>
-// (the renormalized Burley albedo). Specular by GGX importance sampling, where the estimator
-// V D <n.l> / pdf(l) = 4 V <n.l> <v.h> / <n.h> (pdf(l) = D <n.h> / (4 <v.h>)); diffuse by cosine
-// sampling, where Fd <n.l> / pdf = pi Fd. sample_count points each, and the sum divided by the
+// (the renormalized Burley albedo). Specular by sampling GGX's visible normals: l the mirror of
+// v about h has pdf G1(v) D / (4 <n.v>), so V D <n.l> / pdf = G2 / G1(v)
+// = 2 V <n.l> (<n.v> + sqrt(a^2 + (1 - a^2) <n.v>^2)), at most 1: the estimate stays bounded at
+// grazing views, where sampling D alone wastes most points below the horizon. Diffuse by cosine
+// sampling, where Fd <n.l> / pdf = pi Fd. sample_count points each, and the sums divided by the
 // sum of the azimuths' weights, not by their count: that ratio makes the azimuth's quadrature
 // exact for an integrand that does not depend on it (r = 0 gives 1 - Fc exactly).
 fn dfg_integrals(NoV: f32, perceptual_roughness: f32, sample_count: f32) -> vec3<f32> {
     let a = perceptual_roughness * perceptual_roughness;
     // sin = sqrt((1 - NoV)(1 + NoV)): 1 - NoV is exact (Sterbenz), 1 - NoV^2 would cancel.
     let v = vec3<f32>(sqrt((1.0 - NoV) * (1.0 + NoV)), 0.0, NoV);
+    let two_over_G1 = NoV + sqrt(a * a + (1.0 - a * a) * NoV * NoV);
     let n = u32(sample_count);
     var dfg = vec3<f32>(0.0);
     var weight_sum = 0.0;
     for (var i = 0u; i < n; i++) {
         let u = hammersley(i, n);
-        let h = ggx_half_vector(u, a);
+        let h = ggx_visible_normal(v, u, a);
         weight_sum += h.w;
         let VoH = dot(v, h.xyz);
         let NoL = 2.0 * VoH * h.z - NoV;
         if (NoL > 0.0 && VoH > 0.0) {
-            let specular = 4.0 * V_SmithGGXCorrelated(NoV, NoL, a) * NoL * VoH / h.z * h.w;
-            // 1 - <v.h> = |v - h|^2 / 2 for unit vectors: no cancellation as h nears v.
+            let specular = 2.0 * V_SmithGGXCorrelated(NoV, NoL, a) * NoL * two_over_G1 * h.w;
+            // 1 - <v.h> = |v - h|^2 / 2 for unit vectors: no cancellation as h nears v, and
+            // 1 - Fc cancels only where Fc nears 1 and the term is small.
             let d = v - h.xyz;
-            dfg.x += one_minus_pow5_complement(VoH) * specular;
-            dfg.y += pow5(0.5 * dot(d, d)) * specular;
+            let Fc = pow5(0.5 * dot(d, d));
+            dfg.x += (1.0 - Fc) * specular;
+            dfg.y += Fc * specular;
         }
         let l = cosine_direction(u);
         let LoH = sqrt(0.5 + 0.5 * dot(v, l.xyz));

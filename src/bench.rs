@@ -48,6 +48,34 @@ pub enum BenchCommand {
         #[command(flatten)]
         gpu: GpuArgs,
     },
+    /// What accuracy costs for image based lighting: the split sum against the environment's
+    /// Monte Carlo ground truth (MIS: environment by luminance, GGX visible normals) for each
+    /// test environment, with and without the specular dominant direction, mean and 95th
+    /// percentile, with heat maps over roughness × ⟨n·v⟩; the SH irradiance's diffuse; the
+    /// prefiltered radiance's error against its sample count with the bake's time on the GPU and
+    /// on the CPU; the DFG table's error against its resolution and parametrization.
+    Ibl {
+        /// Face width of the environments' cubemaps.
+        #[arg(long, default_value_t = 64)]
+        size: usize,
+        /// Samples of the ground truth per case.
+        #[arg(long, default_value_t = 4096)]
+        samples: usize,
+        /// Cases (random normals and view azimuths) per heat-map cell.
+        #[arg(long, default_value_t = 3)]
+        cases: usize,
+        /// Heat map cells: roughness across, ⟨n·v⟩ up.
+        #[arg(long, num_args = 2, value_names = ["NX", "NY"], default_values_t = [10, 8])]
+        heat: Vec<usize>,
+        /// Print JSON instead of a table.
+        #[arg(long)]
+        json: bool,
+        /// Also write ibl.html (the tables and heat maps) and ibl.json into this folder.
+        #[arg(long, value_name = "DIR")]
+        report: Option<std::path::PathBuf>,
+        #[command(flatten)]
+        gpu: GpuArgs,
+    },
 }
 
 fn median(mut v: Vec<f64>) -> f64 {
@@ -71,7 +99,98 @@ pub fn run(c: BenchCommand) -> Result<u8, Failure> {
             report,
             gpu,
         } => lights(cases, samples, (heat[0], heat[1]), json, report, &gpu),
+        BenchCommand::Ibl {
+            size,
+            samples,
+            cases,
+            heat,
+            json,
+            report,
+            gpu,
+        } => ibl(size, samples, cases, (heat[0], heat[1]), json, report, &gpu),
     }
+}
+
+/// Print a measurement as a table or JSON, and write `name`.html and `name`.json into `report`.
+fn emit<T: serde::Serialize>(
+    name: &str,
+    cost: &T,
+    table: &str,
+    page: impl FnOnce(&harness::gpu::AdapterReport, &str) -> String,
+    adapter: &harness::gpu::AdapterReport,
+    json: bool,
+    report: Option<std::path::PathBuf>,
+) -> Result<u8, Failure> {
+    let j = serde_json::json!({ "adapter": adapter, name: cost });
+    if json {
+        println!("{}", serde_json::to_string_pretty(&j).unwrap());
+    } else {
+        println!("adapter {} ({})", adapter.name, adapter.driver_info);
+        print!("{table}");
+    }
+    if let Some(dir) = report {
+        let cmd = std::env::args().collect::<Vec<_>>().join(" ");
+        let html = page(adapter, &cmd);
+        let text = serde_json::to_string_pretty(&j).unwrap();
+        harness::report::write_atomic(&dir, &format!("{name}.html"), html.as_bytes())
+            .and_then(|_| {
+                harness::report::write_atomic(&dir, &format!("{name}.json"), text.as_bytes())
+            })
+            .map_err(|e| Failure {
+                code: crate::EXIT_FAIL,
+                message: format!("{}: cannot write the report: {e}", dir.display()),
+            })?;
+        eprintln!("report: {}", dir.join(format!("{name}.html")).display());
+    }
+    Ok(0)
+}
+
+fn ibl(
+    size: usize,
+    samples: usize,
+    cases: usize,
+    heat: (usize, usize),
+    json: bool,
+    report: Option<std::path::PathBuf>,
+    ga: &GpuArgs,
+) -> Result<u8, Failure> {
+    if size < 8
+        || !size.is_power_of_two()
+        || cases == 0
+        || samples < 2
+        || heat.0 == 0
+        || heat.1 == 0
+    {
+        return Err(Failure::usage(
+            "--size must be a power of two of at least 8, --cases and --heat positive, --samples at least 2",
+        ));
+    }
+    let gpu = open_gpu(ga)?;
+    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
+    let settings = harness::ibl_cost::IblSettings {
+        face_width: size,
+        levels: (size.trailing_zeros() as usize - 1).min(6),
+        truth_samples: samples,
+        cells: heat,
+        cases_per_cell: cases,
+        ..Default::default()
+    };
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let cost = harness::ibl_cost::ibl_cost(&gpu, &program, &settings, &|what| {
+        bar.set_message(format!("measuring {what}"))
+    })
+    .map_err(Failure::usage)?;
+    bar.finish_and_clear();
+    emit(
+        "ibl",
+        &cost,
+        &cost.table(),
+        |a, cmd| harness::report::ibl_page(&cost, a, cmd),
+        &gpu.report(),
+        json,
+        report,
+    )
 }
 
 fn lights(
@@ -96,30 +215,15 @@ fn lights(
     })
     .map_err(Failure::usage)?;
     bar.finish_and_clear();
-    let adapter = gpu.report();
-    if json {
-        let j = serde_json::json!({ "adapter": adapter, "lights": cost });
-        println!("{}", serde_json::to_string_pretty(&j).unwrap());
-    } else {
-        println!("adapter {} ({})", adapter.name, adapter.driver_info);
-        print!("{}", cost.table());
-    }
-    if let Some(dir) = report {
-        let cmd = std::env::args().collect::<Vec<_>>().join(" ");
-        let page = harness::report::lights_page(&cost, &adapter, &cmd);
-        let j = serde_json::to_string_pretty(
-            &serde_json::json!({ "adapter": adapter, "lights": cost }),
-        )
-        .unwrap();
-        harness::report::write_atomic(&dir, "lights.html", page.as_bytes())
-            .and_then(|_| harness::report::write_atomic(&dir, "lights.json", j.as_bytes()))
-            .map_err(|e| Failure {
-                code: crate::EXIT_FAIL,
-                message: format!("{}: cannot write the report: {e}", dir.display()),
-            })?;
-        eprintln!("report: {}", dir.join("lights.html").display());
-    }
-    Ok(0)
+    emit(
+        "lights",
+        &cost,
+        &cost.table(),
+        |a, cmd| harness::report::lights_page(&cost, a, cmd),
+        &gpu.report(),
+        json,
+        report,
+    )
 }
 
 fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, Failure> {

@@ -36,25 +36,52 @@ pub fn cosine_direction<R: Real>(u: (R, R)) -> (Vec3<R>, R) {
     (l, phi.z / R::c(2.0 * PI))
 }
 
-/// (DFG1, DFG2, Burley albedo) at ⟨n·v⟩ = NoV. With l the mirror of v about a GGX half vector,
-/// pdf(l) = D ⟨n·h⟩ / (4 ⟨v·h⟩), so each specular sample is V D ⟨n·l⟩ / pdf = 4 V ⟨n·l⟩ ⟨v·h⟩ / ⟨n·h⟩,
-/// counted where l and h are above the surface; each diffuse sample of pdf ⟨n·l⟩/π is π Fd, with
+/// A GGX visible normal of the view v (in the xz-plane) for the point (ξ, y), and its azimuth's
+/// weight (Heitz 2018, "Sampling the GGX Distribution of Visible Normals"): the normals visible
+/// from v, of density D_v(h) = G1(v) ⟨v·h⟩⁺ D(h) / ⟨n·v⟩, are the projections of a uniform point
+/// of the unit disk onto the hemisphere seen from v stretched by α, its disk squeezed towards
+/// the visible half (t₂ ← (1 − s)√(1 − t₁²) + s t₂, s = (1 + v'_z)/2), then unstretched. The
+/// disk point's angle is circle_point's, re-weighted as in `ggx_half_vector`.
+pub fn ggx_visible_normal<R: Real>(v: Vec3<R>, u: (R, R), a: R) -> (Vec3<R>, R) {
+    let (xi, y) = u;
+    let stretched = Vec3::new(a * v.x, R::zero(), v.z);
+    let vh = stretched.scale(R::one() / dot(stretched, stretched).sqrt());
+    // (0, 1, 0) is perpendicular to every view in the xz-plane; the second tangent is vh × it.
+    let t2_axis = Vec3::new(-vh.z, R::zero(), vh.x);
+    let disk = circle_point(y);
+    let radius = xi.sqrt();
+    let t1 = radius * disk.x;
+    let s = (R::one() + vh.z) / R::c(2.0);
+    let t2 = (R::one() - s) * (R::one() - t1.sqr()).max(R::zero()).sqrt() + s * radius * disk.y;
+    let lift = (R::one() - t1.sqr() - t2.sqr()).max(R::zero()).sqrt();
+    let nh = Vec3::new(R::zero(), t1, R::zero()) + t2_axis.scale(t2) + vh.scale(lift);
+    let unstretched = Vec3::new(a * nh.x, a * nh.y, nh.z.max(R::zero()));
+    let h = unstretched.scale(R::one() / dot(unstretched, unstretched).sqrt());
+    (h, disk.z / R::c(2.0 * PI))
+}
+
+/// (DFG1, DFG2, Burley albedo) at ⟨n·v⟩ = NoV. With h a visible normal of v and l the mirror of
+/// v about it, pdf(l) = G1(v) D / (4 ⟨n·v⟩), so each specular sample is V D ⟨n·l⟩ / pdf =
+/// G2/G1(v) with G1(v) = 2⟨n·v⟩ / (⟨n·v⟩ + √(α² + (1 − α²)⟨n·v⟩²)) (Heitz 2014, eq. 72), counted
+/// where l is above the surface; each diffuse sample of pdf ⟨n·l⟩/π is π Fd, with
 /// ⟨l·h⟩ = cos(½∠(v, l)) = √((1 + ⟨v·l⟩)/2). Normalized by the sum of the azimuth weights (a
 /// ratio estimator): exact in φ for integrands that do not depend on it.
 pub fn dfg_integrals<R: Real>(NoV: R, perceptual_roughness: R, sample_count: R) -> Vec3<R> {
     let a = perceptual_roughness.sqr();
     let v = Vec3::new((R::one() - NoV.sqr()).max(R::zero()).sqrt(), R::zero(), NoV);
+    let G1 = R::c(2.0) * NoV / (NoV + (a.sqr() + (R::one() - a.sqr()) * NoV.sqr()).sqrt());
     let n = sample_count.hi() as u32;
     let mut dfg = Vec3::new(R::zero(), R::zero(), R::zero());
     let mut weight_sum = R::zero();
     for i in 0..n {
         let u = hammersley::<R>(i, n);
-        let (h, w) = ggx_half_vector(u, a);
+        let (h, w) = ggx_visible_normal(v, u, a);
         weight_sum = weight_sum + w;
         let VoH = dot(v, h);
         let NoL = R::c(2.0) * VoH * h.z - NoV;
         let above = NoL.gt(R::zero()).and(VoH.gt(R::zero()));
-        let specular = R::c(4.0) * V_SmithGGXCorrelated(NoV, NoL, a) * NoL * VoH / h.z * w;
+        let G2 = R::c(4.0) * V_SmithGGXCorrelated(NoV, NoL, a) * NoV * NoL;
+        let specular = G2 / G1 * w;
         let Fc = (R::one() - VoH).pow5();
         dfg.x = dfg.x + R::select(above, (R::one() - Fc) * specular, R::zero());
         dfg.y = dfg.y + R::select(above, Fc * specular, R::zero());

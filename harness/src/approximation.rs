@@ -304,7 +304,7 @@ pub struct MethodError {
     pub truth_rel_std_error: f64,
 }
 
-fn quantile(v: &mut [f64], q: f64) -> f64 {
+pub fn quantile(v: &mut [f64], q: f64) -> f64 {
     if v.is_empty() {
         return f64::NAN;
     }

@@ -8,6 +8,7 @@ pub mod check;
 pub mod dispatch;
 pub mod environment;
 pub mod gpu;
+pub mod ibl_cost;
 pub mod interp;
 pub mod kernel;
 pub mod report;

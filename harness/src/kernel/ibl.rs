@@ -1,6 +1,7 @@
 //! The kernels of shaders/ibl.wgsl and shaders/ibl_bake.wgsl.
 #![allow(non_snake_case)]
 
+use super::light_domains::U;
 use super::{cat, v3, Domain, Kernel, F, V};
 use crate::cases::Geometry;
 use cpu_ref::ibl::*;
@@ -47,6 +48,18 @@ const SH9_PARAMS: [(&str, crate::shader::Ty); 10] = [
     ("c7", V),
     ("c8", V),
 ];
+
+/// Where the DFG quadrature's envelope stays within budget. ⟨v·h⟩ carries about 20u absolute (v
+/// 3u; h, from two inverseSqrt normalizations and the disk's lift, 15u per component; the dot
+/// 2u), so ⟨n·l⟩ = 2⟨v·h⟩⟨n·h⟩ − ⟨n·v⟩ about 70u; V ⟨n·l⟩ doubles that relative to ⟨n·l⟩
+/// (interval arithmetic cannot cancel the ⟨n·l⟩ in V against the factor), and the envelope's
+/// width doubles it again: 280u / ⟨n·l⟩ ≤ 2⁻¹¹ needs ⟨n·l⟩ ≥ 280u · 2¹¹ ≈ 0.034. The lobe's
+/// normals spread by about α, so ⟨n·l⟩ ≳ max(⟨n·v⟩, α): the domain is max(⟨n·v⟩, α) ≥ 0.034.
+/// Outside it (grazing views of mirror-like surfaces) the envelope reaches 6e-4.
+const DFG_STABLE: Domain = Domain {
+    contains: |_, g| (g.NoV as f64).max(g.a as f64) >= 280.0 * U * 2048.0,
+    describe: "max(⟨n·v⟩, α) ≥ 280u·2¹¹ ≈ 0.034: not for grazing views of mirror-like surfaces, where ⟨n·l⟩ ≈ ⟨n·v⟩ is a difference of nearly equal terms",
+};
 
 /// Every kernel of ibl.wgsl and ibl_bake.wgsl.
 pub fn ibl_kernels() -> Vec<Kernel> {
@@ -110,6 +123,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             args: |g| vec![g.NoV, g.r, DFG_CHECK_SAMPLES],
             twin: twin!(|a| dfg_integrals(a[0], a[1], a[2])),
             defined: VIEW_ABOVE,
+            domain: DFG_STABLE,
             // DFG1 and DFG2 are shares of one albedo, f0 DFG1 + f90 DFG2 (DFG1 + DFG2 for a white
             // metal): DFG2 (1e-4 as ⟨n·v⟩ → 1) has only its absolute error to give, which that sum
             // dilutes. Burley's albedo, the third, is of the same size.

@@ -3,6 +3,7 @@
 use super::failed_verdicts;
 use crate::approximation::LightsCost;
 use crate::gpu::AdapterReport;
+use crate::ibl_cost::IblCost;
 use crate::verdict::KernelStats;
 
 pub fn escape(s: &str) -> String {
@@ -191,5 +192,70 @@ pub fn lights_page(l: &LightsCost, adapter: &AdapterReport, command: &str) -> St
         escape(&adapter.driver_info),
         escape(command),
         lights_section(l)
+    )
+}
+
+/// What accuracy costs for image based lighting: the tables and the heat maps.
+pub fn ibl_section(c: &IblCost) -> String {
+    let s = &c.settings;
+    let mut h = format!(
+        "<h2 id=ibl>What accuracy costs: image based lighting</h2><p>The split sum (prefiltered \
+radiance times the DFG table, both baked on the GPU) and the SH irradiance, evaluated in f64 on the \
+baked textures as a shader fetches them, against the environment's Monte Carlo ground truth at {} \
+samples (MIS: the environment by luminance, the BRDF by GGX visible normals). A white metal \
+(f0 = f90 = 1); relative error of the luminance, counted only beyond twice the truth's standard \
+error; normals uniform on the sphere, {} cases in each of {} × {} cells over roughness × ⟨n·v⟩. \
+Faces of {} px, {} prefiltered levels at {} samples, the DFG table {}² at {} samples.</p>",
+        s.truth_samples, s.cases_per_cell, s.cells.0, s.cells.1, s.face_width, s.levels, s.ld_samples, s.dfg_size, s.dfg_samples
+    );
+    h.push_str("<table><tr><th class=l>environment</th><th class=l>method</th><th>cases</th><th>mean rel. error</th><th>median</th><th>p95</th><th>mean, r ≥ 0.8</th><th>truth SE</th></tr>");
+    for e in &c.split_sum {
+        h.push_str(&format!(
+            "<tr><td class=l>{}</td><td class=l>{}</td><td>{}</td><td>{:.2e}</td><td>{:.2e}</td><td>{:.2e}</td><td>{:.2e}</td><td>{:.1e}</td></tr>",
+            escape(&e.environment), escape(&e.method), e.cases, e.mean_rel_error, e.median_rel_error, e.p95_rel_error, e.mean_rel_error_rough, e.truth_rel_std_error
+        ));
+    }
+    h.push_str(&format!(
+        "</table><h3>Prefiltered radiance against its sample count</h3><p>Relative error of the luminance \
+against the same estimator at {} samples, on 200 random directions per level; bake times of all \
+levels (GPU: median of 3 runs; CPU: the f64 twin on all cores).</p><table><tr><th class=l>environment</th><th>samples</th><th>mean rel. error</th><th>p95</th><th>GPU bake ms</th><th>CPU bake ms</th></tr>",
+        c.ld_reference_samples
+    ));
+    for r in &c.ld {
+        h.push_str(&format!(
+            "<tr><td class=l>{}</td><td>{}</td><td>{:.2e}</td><td>{:.2e}</td><td>{:.1}</td><td>{:.1}</td></tr>",
+            escape(&r.environment), r.samples, r.mean_rel_error, r.p95_rel_error, r.gpu_bake_ms, r.cpu_bake_ms
+        ));
+    }
+    h.push_str(&format!(
+        "</table><h3>The DFG table against its resolution</h3><p>Absolute error of a bilinear fetch against \
+<code>dfg_integrals</code> at {} points, over 2000 random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]; the \
+second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th class=l>axis</th><th>mean DFG1</th><th>mean DFG2</th><th>mean Burley</th><th>max DFG1</th><th>max DFG2</th><th>max Burley</th><th>GPU bake ms</th></tr>",
+        c.dfg_reference_samples
+    ));
+    for r in &c.dfg {
+        h.push_str(&format!(
+            "<tr><td>{}²</td><td class=l>{:?}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1}</td></tr>",
+            r.size, r.axis, r.mean_abs_error[0], r.mean_abs_error[1], r.mean_abs_error[2], r.max_abs_error[0], r.max_abs_error[1], r.max_abs_error[2], r.gpu_bake_ms
+        ));
+    }
+    h.push_str("</table><h3>Where the split sum errs</h3>");
+    for m in &c.heat_maps {
+        h.push_str("<div>");
+        h.push_str(&super::plot::heat_map_svg(m));
+        h.push_str("</div>");
+    }
+    h
+}
+
+/// A page of its own for `pbrcheck bench ibl --report`.
+pub fn ibl_page(c: &IblCost, adapter: &AdapterReport, command: &str) -> String {
+    format!(
+        "<!doctype html><html><head><meta charset=utf-8><title>pbrcheck: image based lighting</title><style>{STYLE}</style></head><body>\
+<h1>pbrcheck: what image based lighting costs</h1><p>Adapter <b>{}</b> ({}). Command: <code>{}</code></p>{}</body></html>\n",
+        escape(&adapter.name),
+        escape(&adapter.driver_info),
+        escape(command),
+        ibl_section(c)
     )
 }

@@ -8,7 +8,7 @@ use crate::gpu::AdapterReport;
 use crate::verdict::KernelStats;
 use std::path::Path;
 
-pub use html::{escape, lights_page};
+pub use html::{escape, ibl_page, lights_page};
 
 /// Write `contents` to `dir/name` through a temporary file and a rename, so an interrupted run
 /// never leaves half a file.
