@@ -26,6 +26,12 @@ pub struct CheckArgs {
     /// With --report: leave out the area lights' error tables and heat maps.
     #[arg(long)]
     pub no_lights_cost: bool,
+    /// With --report: leave out image based lighting's error tables and heat maps.
+    #[arg(long)]
+    pub no_ibl_cost: bool,
+    /// Leave out the bakes' GPU-against-CPU check (run when no --kernel is named).
+    #[arg(long)]
+    pub no_bakes: bool,
     #[command(flatten)]
     pub shader: ShaderArgs,
     #[command(flatten)]
@@ -110,6 +116,29 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
         all.push(stats);
     }
     println!("{}", report::table(&all));
+    // The bakes, GPU against CPU, on the furnace, the sun and a real map (small: 32 px faces, 5
+    // levels, 64 samples; the check is texel by texel, so size adds nothing but time).
+    let mut bakes = Vec::new();
+    if a.kernels.is_empty() && !a.no_bakes && program.function("prefiltered_radiance").is_some() {
+        for name in ["white", "sun", "courtyard"] {
+            let env = harness::environment::load(name, 32).map_err(Failure::usage)?;
+            let checked = harness::bake::check_prefilter(&gpu, &program, name, &env.cube, 5, 64)
+                .map_err(|e| Failure::usage(e.0))?;
+            for b in &checked {
+                eprintln!(
+                    "bake prefiltered_radiance {:<10} level {} (r {:.2}): {} texels, {} channels outside the bound, worst {:.2e} of it  {}",
+                    b.environment,
+                    b.level,
+                    b.roughness,
+                    b.texels,
+                    b.outside,
+                    b.worst_ratio,
+                    if b.pass() { "PASS" } else { "FAIL" }
+                );
+            }
+            bakes.extend(checked);
+        }
+    }
     if let Some(dir) = &a.report {
         let cmd = std::env::args().collect::<Vec<_>>().join(" ");
         // What the light approximations cost, when the program has them (smaller than `pbrcheck
@@ -129,17 +158,48 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
         } else {
             None
         };
-        report::write_check_report(dir, &all, &adapter, &cmd, a.seed, lights.as_ref()).map_err(
-            |e| Failure {
+        // What image based lighting costs (smaller than `pbrcheck bench ibl`: 32 px faces,
+        // 1024-sample truth, 8 × 6 cells of one case each, 50 LD probes, 500 DFG points).
+        let ibl = if !a.no_ibl_cost && program.function("prefiltered_radiance").is_some() {
+            let bar = ProgressBar::new_spinner();
+            bar.enable_steady_tick(std::time::Duration::from_millis(200));
+            let settings = harness::ibl_cost::IblSettings {
+                face_width: 32,
+                levels: 5,
+                truth_samples: 1024,
+                cells: (8, 6),
+                cases_per_cell: 1,
+                ld_probes: 50,
+                dfg_points: 500,
+                ..Default::default()
+            };
+            let c = harness::ibl_cost::ibl_cost(&gpu, &program, &settings, &|w| {
+                bar.set_message(format!("what accuracy costs: {w}"))
+            })
+            .map_err(Failure::usage)?;
+            bar.finish_and_clear();
+            Some(c)
+        } else {
+            None
+        };
+        let extras = report::Extras {
+            bakes: &bakes,
+            lights: lights.as_ref(),
+            ibl: ibl.as_ref(),
+        };
+        report::write_check_report(dir, &all, &adapter, &cmd, a.seed, &extras).map_err(|e| {
+            Failure {
                 code: EXIT_FAIL,
                 message: format!("{}: cannot write the report: {e}", dir.display()),
-            },
-        )?;
+            }
+        })?;
         eprintln!("report: {}", dir.join("index.html").display());
     }
-    Ok(if all.iter().all(|s| s.pass()) {
-        0
-    } else {
-        EXIT_FAIL
-    })
+    Ok(
+        if all.iter().all(|s| s.pass()) && bakes.iter().all(|b| b.pass()) {
+            0
+        } else {
+            EXIT_FAIL
+        },
+    )
 }

@@ -2,6 +2,7 @@
 //! is wrong.
 
 mod bench;
+mod cli_bake;
 mod cli_check;
 mod cli_eval;
 
@@ -42,6 +43,10 @@ enum Command {
         #[command(subcommand)]
         which: bench::BenchCommand,
     },
+    /// Bake an environment's image based lighting on the GPU (prefiltered radiance mips, the DFG
+    /// table, SH irradiance) and write it as EXR with PNG previews. Bakes are cached by a hash of
+    /// their inputs in $PBRCHECK_CACHE (default ~/.cache/pbrcheck).
+    Bake(cli_bake::BakeArgs),
     /// List the kernels with their signatures and documented domains.
     Kernels,
     /// Fit pbrcheck's LTC table for the rectangle light (M per perceptual roughness r and ⟨n·v⟩)
@@ -84,6 +89,7 @@ fn main() -> ExitCode {
     let r = match cli.command {
         Command::Check(a) => cli_check::run(a),
         Command::Eval(a) => cli_eval::run(a),
+        Command::Bake(a) => cli_bake::run(a),
         Command::Bench { which } => bench::run(which),
         Command::FitLtc {
             size,

@@ -47,11 +47,15 @@ fn check_passes_and_writes_a_report() {
     }
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(summary.contains("\"adapter\"") && summary.contains("\"pass\": true"));
-    // What the area lights' approximations cost, with their heat maps.
+    // What the area lights' approximations and image based lighting cost, with their heat maps
+    // (IBL: the mirror and the dominant direction for each environment).
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
     assert!(
         index.contains("What accuracy costs: area lights")
-            && index.matches("<svg").count() == harness::approximation::METHODS.len()
+            && index.contains("What accuracy costs: image based lighting")
+            && index.matches("<svg").count()
+                == harness::approximation::METHODS.len()
+                    + 2 * harness::ibl_cost::ENVIRONMENTS.len()
     );
     // The worst case's CSV reproduces with eval.
     let csv = dir.join("worst-D_GGX_Lagrange.csv");
@@ -177,4 +181,116 @@ fn bench_lights_measures_every_method_and_rejects_bad_sizes() {
     let (code, _, err) = pbrcheck(&["bench", "lights", "--samples", "1"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("--samples"));
+}
+
+#[test]
+fn bake_writes_exr_and_png_and_rejects_bad_input() {
+    let dir = std::env::temp_dir().join(format!("pbrcheck-bake-{}", std::process::id()));
+    let cache = dir.join("cache");
+    let d = dir.join("out").to_string_lossy().to_string();
+    let run = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
+            .args(args)
+            .env("PBRCHECK_CACHE", &cache)
+            .output()
+            .unwrap();
+        (
+            out.status.code().unwrap_or(-1),
+            String::from_utf8_lossy(&out.stderr).to_string(),
+        )
+    };
+    let (code, err) = run(&[
+        "bake",
+        "sunset",
+        "--size",
+        "16",
+        "--levels",
+        "3",
+        "--samples",
+        "64",
+        "--dfg-size",
+        "16",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let out = std::path::Path::new(&d);
+    for f in [
+        "dfg.exr",
+        "dfg.png",
+        "sh9.json",
+        "prefiltered-0.exr",
+        "prefiltered-2.png",
+    ] {
+        assert!(out.join(f).exists(), "{f} missing");
+    }
+    // the DFG table reads back as EXR at its size, every texel an albedo share in [0, 1.01]
+    // (Burley's renormalized albedo exceeds 1 by up to 0.6% at grazing views)
+    let dfg = images::read(&out.join("dfg.exr")).unwrap();
+    assert_eq!((dfg.width, dfg.height), (16, 16));
+    assert!(dfg.rgb.iter().flatten().all(|&x| (0.0..=1.01).contains(&x)));
+    // level 0 is the environment itself: 6 faces of 16 px side by side
+    let level0 = images::read(&out.join("prefiltered-0.exr")).unwrap();
+    assert_eq!((level0.width, level0.height), (96, 16));
+    // the second run comes from the cache
+    let (code, err) = run(&[
+        "bake",
+        "sunset",
+        "--size",
+        "16",
+        "--levels",
+        "3",
+        "--samples",
+        "64",
+        "--dfg-size",
+        "16",
+        "--out",
+        &d,
+    ]);
+    assert_eq!(code, 0);
+    assert!(err.contains("from the cache"), "{err}");
+    // bad input: exit 2, naming the file and the problem
+    let junk = tmp("junk.hdr", "not an image");
+    let (code, err) = run(&["bake", &junk, "--out", &d]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("junk.hdr") && err.contains("unknown format"),
+        "{err}"
+    );
+    let (code, err) = run(&["bake", "sunset", "--size", "24", "--out", &d]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--size 24"), "{err}");
+}
+
+#[test]
+fn bench_ibl_measures_every_environment_and_method() {
+    let (code, out, err) = pbrcheck(&[
+        "bench",
+        "ibl",
+        "--size",
+        "8",
+        "--samples",
+        "64",
+        "--cases",
+        "1",
+        "--heat",
+        "2",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let envs = harness::ibl_cost::ENVIRONMENTS.len();
+    // four methods per environment: the split sum on the mirror and the dominant direction, and
+    // the SH diffuse for Lambert and Burley
+    let rows = j["ibl"]["split_sum"].as_array().unwrap();
+    assert_eq!(rows.len(), 4 * envs);
+    assert!(rows.iter().all(|r| r["cases"].as_u64() == Some(4)));
+    assert_eq!(j["ibl"]["heat_maps"].as_array().unwrap().len(), 2 * envs);
+    // LD at four sample counts on two environments; the DFG table at five sizes, two axes
+    assert_eq!(j["ibl"]["ld"].as_array().unwrap().len(), 8);
+    assert_eq!(j["ibl"]["dfg"].as_array().unwrap().len(), 10);
+    let (code, _, err) = pbrcheck(&["bench", "ibl", "--size", "12"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--size"), "{err}");
 }

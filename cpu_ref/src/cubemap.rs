@@ -296,7 +296,7 @@ pub fn equirect_direction(u: f64, v: f64) -> [f64; 3] {
 pub fn equirect_coordinates(d: [f64; 3]) -> (f64, f64) {
     let d = normalize(d);
     (
-        0.5 - d[0].atan2(-d[2]) / (2.0 * PI),
+        0.5 + d[0].atan2(-d[2]) / (2.0 * PI),
         d[1].clamp(-1.0, 1.0).acos() / PI,
     )
 }

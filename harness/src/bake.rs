@@ -9,7 +9,7 @@ use crate::check::{compile_wrapper, PrepareError};
 use crate::gpu::Gpu;
 use crate::shader::Program;
 use cpu_ref::cubemap::{face_direction, normalize, Cubemap, Level};
-use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
+use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance, prefiltered_radiance_error_bound};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -282,4 +282,109 @@ pub fn cached(
         }
     }
     Ok((values, false))
+}
+
+/// A prefiltered level baked on the GPU against its f64 twin: every texel within the error bound
+/// derived from the device's filtering precision (`prefiltered_radiance_error_bound`).
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BakeCheck {
+    pub environment: String,
+    pub level: usize,
+    pub roughness: f64,
+    pub texels: usize,
+    /// Texel channels outside the bound.
+    pub outside: usize,
+    /// The largest |GPU − CPU| / bound over the level's texel channels.
+    pub worst_ratio: f64,
+    /// Where: (face, i, j), GPU and CPU values of that channel, and the bound.
+    pub worst: (usize, usize, usize, f64, f64, f64),
+}
+
+impl BakeCheck {
+    pub fn pass(&self) -> bool {
+        self.outside == 0
+    }
+}
+
+/// Check the GPU's prefiltered levels of `environment` against the CPU twin, texel by texel.
+pub fn check_prefilter(
+    gpu: &Gpu,
+    program: &Program,
+    name: &str,
+    environment: &Cubemap,
+    levels: usize,
+    samples: u32,
+) -> Result<Vec<BakeCheck>, PrepareError> {
+    let (sub_texel, mipmap) = gpu.filter_precision.ok_or_else(|| {
+        PrepareError(format!(
+            "adapter {} does not report its filtering precision (a Vulkan adapter does)",
+            gpu.info.name
+        ))
+    })?;
+    let baked = prefilter_gpu(gpu, program, environment, levels, samples)?;
+    Ok((1..baked.levels.len())
+        .map(|m| {
+            let level = &baked.levels[m];
+            let w = level.width;
+            let r = level_roughness(m, baked.levels.len()) as f32 as f64;
+            let directions = level_directions(w);
+            let rows: Vec<(usize, f64, (usize, usize, usize, f64, f64, f64))> = directions
+                .par_iter()
+                .enumerate()
+                .map(|(k, d)| {
+                    let d = d.map(|x| x as f32 as f64);
+                    let cpu = prefiltered_radiance(environment, d, r, samples as f64);
+                    let bound = prefiltered_radiance_error_bound(
+                        environment,
+                        d,
+                        r,
+                        samples as f64,
+                        sub_texel,
+                        mipmap,
+                    );
+                    let g = level.faces[k / (w * w)][k % (w * w)];
+                    let mut outside = 0;
+                    let mut worst = (0.0, (0, 0, 0, 0.0, 0.0, 0.0));
+                    for c in 0..3 {
+                        let e = (g[c] as f64 - cpu[c]).abs();
+                        outside += usize::from(!(e <= bound[c]));
+                        let ratio = if bound[c] > 0.0 {
+                            e / bound[c]
+                        } else if e == 0.0 {
+                            0.0
+                        } else {
+                            f64::INFINITY
+                        };
+                        if ratio > worst.0 || ratio.is_nan() {
+                            let t = k % (w * w);
+                            worst = (
+                                ratio,
+                                (k / (w * w), t % w, t / w, g[c] as f64, cpu[c], bound[c]),
+                            );
+                        }
+                    }
+                    (outside, worst.0, worst.1)
+                })
+                .collect();
+            let (worst_ratio, worst) =
+                rows.iter()
+                    .map(|r| (r.1, r.2))
+                    .fold((0.0, (0, 0, 0, 0.0, 0.0, 0.0)), |a, b| {
+                        if b.0 > a.0 || b.0.is_nan() {
+                            b
+                        } else {
+                            a
+                        }
+                    });
+            BakeCheck {
+                environment: name.to_string(),
+                level: m,
+                roughness: r,
+                texels: directions.len(),
+                outside: rows.iter().map(|r| r.0).sum(),
+                worst_ratio,
+                worst,
+            }
+        })
+        .collect())
 }

@@ -96,7 +96,7 @@ pub fn load(spec: &str, face_width: usize) -> Result<Environment, String> {
     } else {
         return Err(format!(
             "{}: a {} x {} image is neither an equirectangular map (2:1) nor a vertical cross (3:4)",
-            name,
+            path.display(),
             image.width,
             image.height
         ));
@@ -104,7 +104,7 @@ pub fn load(spec: &str, face_width: usize) -> Result<Environment, String> {
     Ok(Environment {
         name,
         cube,
-        warnings: { let _ = warnings; vec![] },
+        warnings,
     })
 }
 
@@ -181,7 +181,7 @@ const CROSS: [CrossFace; 6] = [
         cell: (1, 3),
         centre: [0.0, 0.0, 1.0],
         right: [1.0, 0.0, 0.0],
-        down: [0.0, -1.0, 0.0],
+        down: [0.0, 1.0, 0.0],
     },
 ];
 

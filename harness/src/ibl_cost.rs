@@ -35,6 +35,10 @@ pub struct IblSettings {
     /// Roughness × ⟨n·v⟩ cells, and cases (random normals and view azimuths) per cell.
     pub cells: (usize, usize),
     pub cases_per_cell: usize,
+    /// Random directions per prefiltered level where LD is compared with its reference, and
+    /// random (⟨n·v⟩, r) where the DFG table is.
+    pub ld_probes: usize,
+    pub dfg_points: usize,
 }
 
 impl Default for IblSettings {
@@ -48,6 +52,8 @@ impl Default for IblSettings {
             truth_samples: 4096,
             cells: (10, 8),
             cases_per_cell: 3,
+            ld_probes: 200,
+            dfg_points: 2000,
         }
     }
 }
@@ -59,6 +65,8 @@ pub struct Baked {
     pub sampler: EnvironmentSampler,
     pub ld: Cubemap,
     pub sh: [[f64; 3]; 9],
+    /// What loading the environment clamped (negative texels, ...).
+    pub warnings: Vec<String>,
 }
 
 /// The split sum's specular radiance as a shader computes it, in f64 on the baked textures:
@@ -137,6 +145,7 @@ pub fn bake(
             sampler,
             ld,
             sh,
+            warnings: env.warnings,
         },
         hit,
     ))
@@ -466,8 +475,8 @@ fn median_ms(times: &mut [f64]) -> f64 {
     times[times.len() / 2]
 }
 
-/// Prefiltered radiance at 16 to 1024 samples against the same estimator at 65536, on 200 random
-/// directions per level, with the bakes timed (GPU: median of 3; CPU: one run, all cores).
+/// Prefiltered radiance at 16 to 1024 samples against the same estimator at 65536, on
+/// `ld_probes` random directions per level, with the bakes timed (GPU: median of 3; CPU: one run, all cores).
 fn ld_rows(
     gpu: &Gpu,
     program: &Program,
@@ -480,7 +489,7 @@ fn ld_rows(
         let mut rng = Rng::new(5);
         let probes: Vec<([f64; 3], f64)> = (1..s.levels)
             .flat_map(|m| {
-                (0..200)
+                (0..s.ld_probes)
                     .map(|_| {
                         let (d, _) =
                             cpu_ref::truth::sampling::sample_sphere(rng.uniform(), rng.uniform());
@@ -534,7 +543,7 @@ fn ld_rows(
 }
 
 /// The table at 16² to 256² in both parametrizations against `dfg_integrals` at 65536 points,
-/// over 2000 random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1].
+/// over `dfg_points` random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1].
 fn dfg_rows(
     gpu: &Gpu,
     program: &Program,
@@ -543,7 +552,7 @@ fn dfg_rows(
 ) -> Result<Vec<DfgRow>, String> {
     progress("DFG reference");
     let mut rng = Rng::new(3);
-    let points: Vec<(f64, f64)> = (0..2000)
+    let points: Vec<(f64, f64)> = (0..s.dfg_points)
         .map(|_| (0.02 + 0.98 * rng.uniform(), 0.05 + 0.95 * rng.uniform()))
         .collect();
     let reference: Vec<[f64; 3]> = points
@@ -649,8 +658,8 @@ impl IblCost {
             ));
         }
         out.push_str(&format!(
-            "bilinear fetches against dfg_integrals at {} points, 2000 random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]\n",
-            self.dfg_reference_samples
+            "bilinear fetches against dfg_integrals at {} points, {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]\n",
+            self.dfg_reference_samples, self.settings.dfg_points
         ));
         out
     }

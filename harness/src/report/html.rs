@@ -2,6 +2,7 @@
 
 use super::failed_verdicts;
 use crate::approximation::LightsCost;
+use crate::bake::BakeCheck;
 use crate::gpu::AdapterReport;
 use crate::ibl_cost::IblCost;
 use crate::verdict::KernelStats;
@@ -32,9 +33,9 @@ pub fn check_page(
     all: &[KernelStats],
     adapter: &AdapterReport,
     command: &str,
-    lights: Option<&LightsCost>,
+    extras: &super::Extras,
 ) -> String {
-    let pass = all.iter().all(|s| s.pass());
+    let pass = all.iter().all(|s| s.pass()) && extras.bakes.iter().all(|b| b.pass());
     let mut h = format!(
         "<!doctype html><html><head><meta charset=utf-8><title>pbrcheck report</title><style>{STYLE}</style></head><body>\
 <h1>pbrcheck: {}</h1>\
@@ -129,8 +130,14 @@ apart, never as passes).</p>",
             h.push_str("</table>");
         }
     }
-    if let Some(l) = lights {
+    if !extras.bakes.is_empty() {
+        h.push_str(&bakes_section(extras.bakes));
+    }
+    if let Some(l) = extras.lights {
         h.push_str(&lights_section(l));
+    }
+    if let Some(c) = extras.ibl {
+        h.push_str(&ibl_section(c));
     }
     h.push_str("</body></html>\n");
     h
@@ -217,9 +224,9 @@ Faces of {} px, {} prefiltered levels at {} samples, the DFG table {}² at {} sa
     }
     h.push_str(&format!(
         "</table><h3>Prefiltered radiance against its sample count</h3><p>Relative error of the luminance \
-against the same estimator at {} samples, on 200 random directions per level; bake times of all \
+against the same estimator at {} samples, on {} random directions per level; bake times of all \
 levels (GPU: median of 3 runs; CPU: the f64 twin on all cores).</p><table><tr><th class=l>environment</th><th>samples</th><th>mean rel. error</th><th>p95</th><th>GPU bake ms</th><th>CPU bake ms</th></tr>",
-        c.ld_reference_samples
+        c.ld_reference_samples, s.ld_probes
     ));
     for r in &c.ld {
         h.push_str(&format!(
@@ -229,9 +236,9 @@ levels (GPU: median of 3 runs; CPU: the f64 twin on all cores).</p><table><tr><t
     }
     h.push_str(&format!(
         "</table><h3>The DFG table against its resolution</h3><p>Absolute error of a bilinear fetch against \
-<code>dfg_integrals</code> at {} points, over 2000 random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]; the \
+<code>dfg_integrals</code> at {} points, over {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]; the \
 second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th class=l>axis</th><th>mean DFG1</th><th>mean DFG2</th><th>mean Burley</th><th>max DFG1</th><th>max DFG2</th><th>max Burley</th><th>GPU bake ms</th></tr>",
-        c.dfg_reference_samples
+        c.dfg_reference_samples, s.dfg_points
     ));
     for r in &c.dfg {
         h.push_str(&format!(
@@ -258,4 +265,25 @@ pub fn ibl_page(c: &IblCost, adapter: &AdapterReport, command: &str) -> String {
         escape(command),
         ibl_section(c)
     )
+}
+
+/// The bakes checked GPU against CPU.
+pub fn bakes_section(bakes: &[BakeCheck]) -> String {
+    let mut h = String::from(
+        "<h2 id=bakes>Bakes: GPU against CPU</h2><p>Each prefiltered level baked on the GPU by \
+<code>prefiltered_radiance</code>, against its f64 twin in cpu_ref on the same f32 directions: every \
+texel channel must lie within the error bound derived from the adapter's filtering precision \
+(subTexelPrecisionBits, mipmapPrecisionBits) and f32 arithmetic.</p><table><tr><th class=l>environment</th>\
+<th>level</th><th>r</th><th>texels</th><th>outside the bound</th><th>worst |GPU − CPU| / bound</th><th class=l>where (face, i, j): GPU, CPU, bound</th><th>verdict</th></tr>",
+    );
+    for b in bakes {
+        let (f, i, j, g, c, e) = b.worst;
+        h.push_str(&format!(
+            "<tr><td class=l>{}</td><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td class=l>({f}, {i}, {j}): {g:.6e}, {c:.6e}, {e:.2e}</td><td>{}</td></tr>",
+            escape(&b.environment), b.level, b.roughness, b.texels, b.outside, b.worst_ratio,
+            if b.pass() { "<span class=pass>PASS</span>" } else { "<span class=fail>FAIL</span>" }
+        ));
+    }
+    h.push_str("</table>");
+    h
 }

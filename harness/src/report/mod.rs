@@ -118,6 +118,15 @@ pub fn failed_verdicts(v: &crate::verdict::Verdict) -> String {
     }
 }
 
+/// What a check report shows beside the kernels: the bakes checked GPU against CPU, and what the
+/// approximations' accuracy costs.
+#[derive(Default)]
+pub struct Extras<'a> {
+    pub bakes: &'a [crate::bake::BakeCheck],
+    pub lights: Option<&'a crate::approximation::LightsCost>,
+    pub ibl: Option<&'a crate::ibl_cost::IblCost>,
+}
+
 /// index.html, summary.json, junit.xml and one CSV per kernel with its worst case (the input of
 /// the `pbrcheck eval` command that reproduces it).
 pub fn write_check_report(
@@ -126,7 +135,7 @@ pub fn write_check_report(
     adapter: &AdapterReport,
     command: &str,
     seed: u64,
-    lights: Option<&crate::approximation::LightsCost>,
+    extras: &Extras,
 ) -> std::io::Result<()> {
     let kernels = crate::kernel::registry();
     for s in all {
@@ -148,9 +157,11 @@ pub fn write_check_report(
         "command": command,
         "seed": seed,
         "adapter": adapter,
-        "pass": all.iter().all(|s| s.pass()),
+        "pass": all.iter().all(|s| s.pass()) && extras.bakes.iter().all(|b| b.pass()),
         "kernels": all,
-        "lights": lights,
+        "bakes": extras.bakes,
+        "lights": extras.lights,
+        "ibl": extras.ibl,
     });
     write_atomic(
         dir,
@@ -161,6 +172,6 @@ pub fn write_check_report(
     write_atomic(
         dir,
         "index.html",
-        html::check_page(all, adapter, command, lights).as_bytes(),
+        html::check_page(all, adapter, command, extras).as_bytes(),
     )
 }

@@ -1,0 +1,176 @@
+//! `pbrcheck bake`: an environment's image based lighting, baked on the GPU, as files.
+
+use crate::{open_gpu, Failure, GpuArgs, EXIT_FAIL};
+use harness::bake::DfgAxis;
+use harness::ibl_cost::{bake, bake_dfg, IblSettings};
+use harness::shader::{Program, Source};
+use images::Image;
+use std::path::{Path, PathBuf};
+
+#[derive(clap::Args)]
+pub struct BakeArgs {
+    /// The environment: an equirectangular .hdr, .exr (DWAA/DWAB included) or .pfm, a
+    /// vertical-cross .pfm probe, a shipped map (courtyard, interior, sunset) or a synthetic one
+    /// (white, black, sun).
+    #[arg(value_name = "ENV")]
+    pub environment: String,
+    /// Face width of the cubemap, a power of two.
+    #[arg(long, default_value_t = 128)]
+    pub size: usize,
+    /// Prefiltered levels (level 0 is the environment; the last is r = 1).
+    #[arg(long, default_value_t = 6)]
+    pub levels: usize,
+    /// Hammersley samples per prefiltered texel.
+    #[arg(long, default_value_t = 1024)]
+    pub samples: u32,
+    /// DFG table size (texels per side).
+    #[arg(long, default_value_t = 128)]
+    pub dfg_size: usize,
+    /// Output folder: dfg.exr (DFG1, DFG2, Burley albedo in R, G, B; ⟨n·v⟩ across, r up),
+    /// prefiltered-N.exr per level (the six faces side by side in Vulkan's order +x, −x, +y,
+    /// −y, +z, −z), sh9.json (irradiance coefficients), and a PNG preview of each.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub gpu: GpuArgs,
+}
+
+pub fn run(a: BakeArgs) -> Result<u8, Failure> {
+    if a.size < 2 || !a.size.is_power_of_two() {
+        return Err(Failure::usage(format!(
+            "--size {}: must be a power of two of at least 2",
+            a.size
+        )));
+    }
+    if a.levels == 0 || a.levels > a.size.trailing_zeros() as usize + 1 {
+        return Err(Failure::usage(format!(
+            "--levels {}: must be between 1 and {} for faces of {} px",
+            a.levels,
+            a.size.trailing_zeros() + 1,
+            a.size
+        )));
+    }
+    if a.samples == 0 || a.dfg_size == 0 {
+        return Err(Failure::usage("--samples and --dfg-size must be positive"));
+    }
+    let gpu = open_gpu(&a.gpu)?;
+    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
+    let settings = IblSettings {
+        face_width: a.size,
+        levels: a.levels,
+        ld_samples: a.samples,
+        ..Default::default()
+    };
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    bar.set_message(format!("prefiltering {}", a.environment));
+    let (baked, hit) = bake(&gpu, &program, &a.environment, &settings).map_err(Failure::usage)?;
+    bar.set_message("DFG table");
+    let (dfg, dfg_hit) = bake_dfg(
+        &gpu,
+        &program,
+        a.dfg_size,
+        DfgAxis::Roughness,
+        settings.dfg_samples,
+    )
+    .map_err(Failure::usage)?;
+    bar.finish_and_clear();
+    for w in &baked.warnings {
+        eprintln!("warning: {w}");
+    }
+    let write_error = |p: &Path, e: String| Failure {
+        code: EXIT_FAIL,
+        message: format!("{}: cannot write: {e}", p.display()),
+    };
+    std::fs::create_dir_all(&a.out).map_err(|e| write_error(&a.out, e.to_string()))?;
+    let dfg_image = Image {
+        width: dfg.size,
+        height: dfg.size,
+        // row 0 of the image is the top: r = 1 there
+        rgb: (0..dfg.size)
+            .rev()
+            .flat_map(|j| dfg.texels[j * dfg.size..(j + 1) * dfg.size].to_vec())
+            .collect(),
+    };
+    write_pair(&a.out, "dfg", &dfg_image, 1.0).map_err(|(p, e)| write_error(&p, e))?;
+    for (m, level) in baked.ld.levels.iter().enumerate() {
+        let w = level.width;
+        let mut rgb = vec![[0f32; 3]; 6 * w * w];
+        for (f, face) in level.faces.iter().enumerate() {
+            for j in 0..w {
+                rgb[j * 6 * w + f * w..j * 6 * w + (f + 1) * w]
+                    .copy_from_slice(&face[j * w..(j + 1) * w]);
+            }
+        }
+        let image = Image {
+            width: 6 * w,
+            height: w,
+            rgb,
+        };
+        write_pair(
+            &a.out,
+            &format!("prefiltered-{m}"),
+            &image,
+            exposure(&image),
+        )
+        .map_err(|(p, e)| write_error(&p, e))?;
+    }
+    let sh = serde_json::json!({
+        "environment": baked.name,
+        "order": ["Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22"],
+        "coefficients": baked.sh,
+        "use": "irradiance_sh9(n, c0, ..., c8) in shaders/ibl.wgsl; Lambert radiance = albedo E / pi",
+    });
+    harness::report::write_atomic(
+        &a.out,
+        "sh9.json",
+        serde_json::to_string_pretty(&sh).unwrap().as_bytes(),
+    )
+    .map_err(|e| write_error(&a.out.join("sh9.json"), e.to_string()))?;
+    let cached = |h: bool| if h { " (from the cache)" } else { "" };
+    eprintln!(
+        "baked {}: {} prefiltered levels of {} px{}, DFG {}²{} into {}",
+        baked.name,
+        baked.ld.levels.len(),
+        a.size,
+        cached(hit),
+        dfg.size,
+        cached(dfg_hit),
+        a.out.display()
+    );
+    Ok(0)
+}
+
+/// An exposure that maps the image's mean luminance to 0.18 (for previews only).
+fn exposure(image: &Image) -> f32 {
+    let mean = image
+        .rgb
+        .iter()
+        .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
+        .sum::<f32>()
+        / image.rgb.len().max(1) as f32;
+    if mean > 0.0 {
+        0.18 / mean
+    } else {
+        1.0
+    }
+}
+
+/// NAME.exr (exact values) and NAME.png (a preview at the given exposure).
+fn write_pair(
+    dir: &Path,
+    name: &str,
+    image: &Image,
+    exposure: f32,
+) -> Result<(), (PathBuf, String)> {
+    let exr = dir.join(format!("{name}.exr"));
+    images::write_exr(&exr, image).map_err(|e| (exr.clone(), e.to_string()))?;
+    let png = dir.join(format!("{name}.png"));
+    images::write_png(
+        &png,
+        image.width,
+        image.height,
+        &images::to_srgb8(image, exposure),
+    )
+    .map_err(|e| (png.clone(), e.to_string()))
+}
