@@ -118,6 +118,10 @@ kernel_tests! {
     disk_light_illuminance_mc: "disk_light_illuminance_mc",
     rectangle_light_illuminance_mc: "rectangle_light_illuminance_mc",
     tube_light_illuminance_mc: "tube_light_illuminance_mc",
+    specular_dominant_direction: "specular_dominant_direction",
+    ibl_specular: "ibl_specular",
+    irradiance_sh9: "irradiance_sh9",
+    dfg_integrals: "dfg_integrals",
 }
 
 #[test]

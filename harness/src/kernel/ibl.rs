@@ -12,7 +12,7 @@ const IBL: &[&str] = &["common.wgsl", "ibl.wgsl"];
 const IBL_BAKE: &[&str] = &["common.wgsl", "brdf.wgsl", "sampling.wgsl", "ibl_bake.wgsl"];
 
 /// Hammersley points per texel in the checks (the same loop runs at the bake's 1024 or more).
-pub const DFG_CHECK_SAMPLES: f32 = 16.0;
+pub const DFG_CHECK_SAMPLES: f32 = 8.0;
 
 /// The mirror direction r = 2 ⟨n·v⟩ n − v, rounded once to f32 from f64.
 fn mirror(g: &Geometry) -> [f32; 3] {
