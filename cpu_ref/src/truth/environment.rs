@@ -8,8 +8,8 @@
 //! Every estimate carries its standard error. The environment, n, v and l are in world space; the
 //! BRDF side works in the frame (t, b, n) that `frame` completes.
 
-use super::lights::{specular_lobe, McEstimate, Strategy};
-use super::sampling::{frame, ggx_visible_pdf, sample_cosine, sample_ggx_visible, Rng};
+use super::lights::{specular_lobe, BrdfSampling, McEstimate, Strategy};
+use super::sampling::{frame, Rng};
 use crate::brdf::{half_vector, Fd_Burley, Fd_Lambert};
 use crate::cubemap::{
     face_coordinates, face_direction, normalize, texel_solid_angle, Cubemap, Level,
@@ -152,9 +152,8 @@ impl EnvironmentSampler {
     }
 }
 
-/// How the BRDF side draws directions: `lights::BrdfSampling` in the integrator's local frame,
-/// whose GGX lobe is that of the integrator's own v (so v is not given twice, in two frames).
-/// With v below the horizon (n·v ≤ 0) the visible normals draw nothing: their density is 0.
+/// How the BRDF side draws directions: `lights::BrdfSampling` without its view, which the
+/// integrator supplies in its local frame (so v is not given twice, in two frames).
 #[derive(Clone, Copy, Debug)]
 pub enum LobeSampling {
     /// Cosine-weighted: for a Lambertian integrand.
@@ -165,29 +164,12 @@ pub enum LobeSampling {
 }
 
 impl LobeSampling {
-    /// As `lights::BrdfSampling::sample` (private there), v and l in the local frame.
-    fn sample(&self, v: V, rng: &mut Rng) -> Option<V> {
-        let (u0, u1, u2) = (rng.uniform(), rng.uniform(), rng.uniform());
-        match *self {
-            LobeSampling::Ggx { a, diffuse } if u0 >= diffuse => {
-                if v.z <= 0.0 {
-                    return None;
-                }
-                sample_ggx_visible(v, a, u1, u2).map(|(l, _)| l)
-            }
-            _ => Some(sample_cosine(u1, u2).0),
-        }
-    }
-
-    fn pdf(&self, v: V, l: V) -> f64 {
-        if l.z <= 0.0 {
-            return 0.0;
-        }
-        match *self {
-            LobeSampling::Cosine => l.z / PI,
-            LobeSampling::Ggx { a, diffuse } => {
-                diffuse * l.z / PI + (1.0 - diffuse) * ggx_visible_pdf(v, l, a)
-            }
+    /// The sampler for the local view v (with v below the horizon the visible normals draw
+    /// nothing: their density is 0).
+    fn with_view(self, v: V) -> BrdfSampling {
+        match self {
+            LobeSampling::Cosine => BrdfSampling::Cosine,
+            LobeSampling::Ggx { a, diffuse } => BrdfSampling::Ggx { v, a, diffuse },
         }
     }
 }
@@ -233,7 +215,7 @@ pub fn reflected_radiance(
     seed: u64,
 ) -> McEstimate {
     let fr = Frame::new(vec(n));
-    let v_local = fr.local(vec(v));
+    let brdf = brdf.with_view(fr.local(vec(v)));
     let mut rng = Rng::new(seed);
     let (mut s, mut s2) = ([0.0; 3], [0.0; 3]);
     let (use_env, use_brdf) = (strategy != Strategy::Brdf, strategy != Strategy::Light);
@@ -252,14 +234,14 @@ pub fn reflected_radiance(
         if use_env {
             let (d, pe) = env.sample(rng.uniform(), rng.uniform(), rng.uniform());
             let (d, l) = (vec(d), fr.local(vec(d)));
-            let pb = if use_brdf { brdf.pdf(v_local, l) } else { 0.0 };
+            let pb = if use_brdf { brdf.pdf(l) } else { 0.0 };
             add(d, l, pe + pb);
         }
         if use_brdf {
-            if let Some(l) = brdf.sample(v_local, &mut rng) {
+            if let Some((l, pb)) = brdf.sample(&mut rng) {
                 let d = fr.world(l);
                 let pe = if use_env { env.pdf(d.to_array()) } else { 0.0 };
-                add(d, l, brdf.pdf(v_local, l) + pe);
+                add(d, l, pb + pe);
             }
         }
         for c in 0..3 {
@@ -267,18 +249,7 @@ pub fn reflected_radiance(
             s2[c] += x[c] * x[c];
         }
     }
-    let nf = samples as f64;
-    let mut e = McEstimate {
-        value: [0.0; 3],
-        std_error: [0.0; 3],
-        samples,
-    };
-    for c in 0..3 {
-        let m = s[c] / nf;
-        e.value[c] = m;
-        e.std_error[c] = ((s2[c] / nf - m * m).max(0.0) / nf).sqrt();
-    }
-    e
+    McEstimate::from_sums(s, s2, samples)
 }
 
 /// The specular radiance ∫ L D V F ⟨n·l⟩ dl of the standard model (α = r², `specular_lobe`'s

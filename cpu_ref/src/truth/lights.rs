@@ -264,13 +264,17 @@ pub enum BrdfSampling {
 }
 
 impl BrdfSampling {
-    fn sample(&self, rng: &mut Rng) -> Option<(V, f64)> {
+    /// A direction and its density; None where the lobe draws nothing (a reflection below the
+    /// horizon, or a view below it: its visible normals have no density).
+    pub(crate) fn sample(&self, rng: &mut Rng) -> Option<(V, f64)> {
         let (u0, u1, u2) = (rng.uniform(), rng.uniform(), rng.uniform());
         let d = match *self {
             BrdfSampling::Cosine => sample_cosine(u1, u2).0,
             BrdfSampling::Ggx { v, a, diffuse } => {
                 if u0 < diffuse {
                     sample_cosine(u1, u2).0
+                } else if v.z <= 0.0 {
+                    return None;
                 } else {
                     sample_ggx_visible(v, a, u1, u2)?.0
                 }
@@ -278,7 +282,7 @@ impl BrdfSampling {
         };
         Some((d, self.pdf(d)))
     }
-    fn pdf(&self, d: V) -> f64 {
+    pub(crate) fn pdf(&self, d: V) -> f64 {
         if d.z <= 0.0 {
             return 0.0;
         }
@@ -306,6 +310,19 @@ pub struct McEstimate {
     pub value: [f64; 3],
     pub std_error: [f64; 3],
     pub samples: usize,
+}
+
+impl McEstimate {
+    /// The mean and its standard error from the sums of `samples` draws and of their squares.
+    pub(crate) fn from_sums(s: [f64; 3], s2: [f64; 3], samples: usize) -> McEstimate {
+        let nf = samples as f64;
+        let mean = s.map(|x| x / nf);
+        McEstimate {
+            value: mean,
+            std_error: [0, 1, 2].map(|c| ((s2[c] / nf - mean[c] * mean[c]).max(0.0) / nf).sqrt()),
+            samples,
+        }
+    }
 }
 
 /// ∫ L f(l) dl over the directions that see the emitter, f the BRDF times ⟨n·l⟩ (0 below the
@@ -354,18 +371,7 @@ pub fn reflected_luminance(
             s2[c] += x[c] * x[c];
         }
     }
-    let nf = n as f64;
-    let mut e = McEstimate {
-        value: [0.0; 3],
-        std_error: [0.0; 3],
-        samples: n,
-    };
-    for c in 0..3 {
-        let m = s[c] / nf;
-        e.value[c] = m;
-        e.std_error[c] = ((s2[c] / nf - m * m).max(0.0) / nf).sqrt();
-    }
-    e
+    McEstimate::from_sums(s, s2, n)
 }
 
 /// The illuminance E = ∫ L ⟨n·l⟩ dl (what the diffuse kernels approximate), by MIS with cosine
