@@ -12,6 +12,13 @@ fn specular_dominant_direction(n: vec3<f32>, r: vec3<f32>, a: f32) -> vec3<f32> 
     return mix(n, r, s * (sqrt(s) + a));
 }
 
+// The level of detail at which to fetch prefiltered radiance for roughness r: ibl_bake's level m
+// of level_count holds r = m / (level_count - 1), linear in r (pbrcheck bench ibl measures
+// what the interpolation between levels costs), so the lod is r (level_count - 1).
+fn prefiltered_lod(perceptual_roughness: f32, level_count: f32) -> f32 {
+    return perceptual_roughness * (level_count - 1.0);
+}
+
 // The split sum's specular radiance from its two factors: prefiltered radiance ld and the DFG
 // table's (DFG1, DFG2), with Schlick's f0 and f90 (Karis 2013, eq. 8; Frostbite eq. 56).
 fn ibl_specular(ld: vec3<f32>, dfg1: f32, dfg2: f32, f0: vec3<f32>, f90: f32) -> vec3<f32> {

@@ -119,6 +119,7 @@ kernel_tests! {
     rectangle_light_illuminance_mc: "rectangle_light_illuminance_mc",
     tube_light_illuminance_mc: "tube_light_illuminance_mc",
     specular_dominant_direction: "specular_dominant_direction",
+    prefiltered_lod: "prefiltered_lod",
     ibl_specular: "ibl_specular",
     irradiance_sh9: "irradiance_sh9",
     dfg_integrals: "dfg_integrals",

@@ -12,6 +12,11 @@ pub fn specular_dominant_direction<R: Real>(n: Vec3<R>, r: Vec3<R>, a: R) -> Vec
     n.scale(R::one() - t) + r.scale(t)
 }
 
+/// The prefiltered level for roughness r when level m holds r = m/(levels − 1).
+pub fn prefiltered_lod<R: Real>(perceptual_roughness: R, level_count: R) -> R {
+    perceptual_roughness * (level_count - R::one())
+}
+
 /// LD (f0 DFG1 + f90 DFG2) per channel.
 pub fn ibl_specular<R: Real>(ld: Vec3<R>, dfg1: R, dfg2: R, f0: Vec3<R>, f90: R) -> Vec3<R> {
     let albedo = |f0: R| f0 * dfg1 + f90 * dfg2;

@@ -39,6 +39,8 @@ pub struct IblSettings {
     /// random (⟨n·v⟩, r) where the DFG table is.
     pub ld_probes: usize,
     pub dfg_points: usize,
+    /// Also bake with Khronos' glTF-IBL-Sampler when it is installed (`peer::find`).
+    pub peer: bool,
 }
 
 impl Default for IblSettings {
@@ -54,6 +56,7 @@ impl Default for IblSettings {
             cases_per_cell: 3,
             ld_probes: 200,
             dfg_points: 2000,
+            peer: false,
         }
     }
 }
@@ -322,6 +325,10 @@ pub struct IblCost {
     pub heat_maps: Vec<HeatMap>,
     /// Per environment: whether the cache had its prefiltered mips.
     pub bakes: Vec<(String, bool)>,
+    /// The peer's bakes beside pbrcheck's on the courtyard: its own lod (bias 0), and its lod
+    /// biased to match pbrcheck's; or why there are none.
+    pub peer: Vec<crate::peer::Comparison>,
+    pub peer_status: String,
 }
 
 /// The prefiltering's reference sample count (its own error is then ~1/8 of 1024 samples').
@@ -458,6 +465,7 @@ pub fn ibl_cost(
     }
     let ld = ld_rows(gpu, program, s, progress)?;
     let dfg_rows = dfg_rows(gpu, program, s, progress)?;
+    let (peer, peer_status) = peer_rows(gpu, program, s, progress);
     Ok(IblCost {
         settings: *s,
         split_sum,
@@ -467,7 +475,47 @@ pub fn ibl_cost(
         dfg_reference_samples: DFG_REFERENCE_SAMPLES,
         heat_maps,
         bakes,
+        peer,
+        peer_status,
     })
+}
+
+/// Khronos' glTF-IBL-Sampler on the courtyard at the run's face width, when asked for and
+/// installed, at pbrcheck's own sample counts.
+fn peer_rows(
+    gpu: &Gpu,
+    program: &Program,
+    s: &IblSettings,
+    progress: &dyn Fn(&str),
+) -> (Vec<crate::peer::Comparison>, String) {
+    use crate::peer;
+    if !s.peer {
+        return (vec![], "not asked for".into());
+    }
+    let cli = match peer::locate() {
+        Ok(c) => c,
+        Err(why) => return (vec![], why),
+    };
+    let work = std::env::temp_dir().join(format!("pbrcheck-peer-{}", std::process::id()));
+    let mut out = Vec::new();
+    for bias in [0.0, -peer::PEER_LOD_OFFSET] {
+        match peer::compare(
+            &cli,
+            "courtyard",
+            s.face_width,
+            s.levels,
+            &[16, 64, 256, 1024],
+            bias,
+            Some((gpu, program)),
+            &work,
+            progress,
+        ) {
+            Ok(c) => out.push(c),
+            Err(e) => return (out, format!("the peer failed: {e}")),
+        }
+    }
+    let _ = std::fs::remove_dir_all(&work);
+    (out, format!("{}", cli.display()))
 }
 
 fn median_ms(times: &mut [f64]) -> f64 {
@@ -661,6 +709,19 @@ impl IblCost {
             "bilinear fetches against dfg_integrals at {} points, {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]\n",
             self.dfg_reference_samples, self.settings.dfg_points
         ));
+        if self.peer.is_empty() {
+            out.push_str(&format!(
+                "\npeer (Khronos glTF-IBL-Sampler): {}\n",
+                self.peer_status
+            ));
+        }
+        for c in &self.peer {
+            out.push_str(&format!(
+                "\npeer (Khronos glTF-IBL-Sampler, {}), lodBias {:.3}:\n",
+                self.peer_status, c.lod_bias
+            ));
+            out.push_str(&c.table());
+        }
         out
     }
 }

@@ -11,6 +11,7 @@ pub mod gpu;
 pub mod ibl_cost;
 pub mod interp;
 pub mod kernel;
+pub mod peer;
 pub mod report;
 pub mod shader;
 pub mod texture;

@@ -9,6 +9,7 @@ mod exr;
 mod half;
 mod hdr;
 mod huffman;
+pub mod ktx2;
 mod pfm;
 mod piz;
 mod png;

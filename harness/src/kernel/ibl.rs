@@ -75,6 +75,16 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             ..Kernel::DEFAULTS
         },
         Kernel {
+            name: "prefiltered_lod",
+            files: IBL,
+            params: &[("perceptual_roughness", F), ("level_count", F)],
+            result: F,
+            // Chains of 1 to 8 levels (a 128-px cube's full chain), varied with the case.
+            args: |g| vec![g.r, 1.0 + ((g.v[0].to_bits() >> 9) % 8) as f32],
+            twin: twin!(|a| prefiltered_lod(a[0], a[1])),
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
             name: "ibl_specular",
             files: IBL,
             params: &[("ld", V), ("dfg1", F), ("dfg2", F), ("f0", V), ("f90", F)],

@@ -246,7 +246,27 @@ second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th cla
             r.size, r.axis, r.mean_abs_error[0], r.mean_abs_error[1], r.mean_abs_error[2], r.max_abs_error[0], r.max_abs_error[1], r.max_abs_error[2], r.gpu_bake_ms
         ));
     }
-    h.push_str("</table><h3>Where the split sum errs</h3>");
+    h.push_str("</table><h3>A peer: Khronos' glTF-IBL-Sampler</h3>");
+    if c.peer.is_empty() {
+        h.push_str(&format!("<p>Not measured: {}.</p>", escape(&c.peer_status)));
+    }
+    for p in &c.peer {
+        h.push_str(&format!(
+            "<p>{} at {} px, {} levels, the peer's lodBias {:.3} ({}). Relative luminance error over {} texels per level above 0 against <code>prefiltered_radiance</code> at {} samples; the peer's time is its process's wall time, start-up included; its level 0 (its own resampling of the panorama) differs from pbrcheck's by {:.2e}.</p><table><tr><th>samples</th><th>peer s</th><th>peer error</th><th>peer p95</th><th>pbrcheck GPU s</th><th>pbrcheck error</th><th>pbrcheck p95</th></tr>",
+            escape(&p.environment), p.face_width, p.levels, p.lod_bias,
+            if p.lod_bias == 0.0 { "as shipped" } else { "matched to pbrcheck's lod" },
+            p.probes_per_level, p.reference_samples, p.input_difference
+        ));
+        let o = |x: Option<f64>| x.map_or("–".into(), |v| format!("{v:.2e}"));
+        for r in &p.rows {
+            h.push_str(&format!(
+                "<tr><td>{}</td><td>{:.3}</td><td>{:.2e}</td><td>{:.2e}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+                r.samples, r.peer_seconds, r.peer_mean_rel_error, r.peer_p95_rel_error, o(r.pbrcheck_gpu_seconds), o(r.pbrcheck_mean_rel_error), o(r.pbrcheck_p95_rel_error)
+            ));
+        }
+        h.push_str("</table>");
+    }
+    h.push_str("<h3>Where the split sum errs</h3>");
     for m in &c.heat_maps {
         h.push_str("<div>");
         h.push_str(&super::plot::heat_map_svg(m));
