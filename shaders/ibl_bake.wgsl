@@ -118,3 +118,71 @@ fn prefiltered_radiance(environment: texture_cube<f32>, environment_sampler: sam
     }
     return radiance / weight;
 }
+
+// The direction of the point (s, t) in [0, 1]^2 of cube face `face`, in Vulkan's face order and
+// orientation (+x, -x, +y, -y, +z, -z; Vulkan spec 16.5.4, "Cube Map Face Selection"), not
+// normalized: the inverse of the device's face selection.
+fn face_direction(face: u32, s: f32, t: f32) -> vec3<f32> {
+    let sc = 2.0 * s - 1.0;
+    let tc = 2.0 * t - 1.0;
+    if (face == 0u) {
+        return vec3<f32>(1.0, -tc, -sc);
+    } else if (face == 1u) {
+        return vec3<f32>(-1.0, -tc, sc);
+    } else if (face == 2u) {
+        return vec3<f32>(sc, 1.0, tc);
+    } else if (face == 3u) {
+        return vec3<f32>(sc, -1.0, -tc);
+    } else if (face == 4u) {
+        return vec3<f32>(sc, -tc, 1.0);
+    }
+    return vec3<f32>(-sc, -tc, -1.0);
+}
+
+// The real spherical harmonic k (0-8, in irradiance_sh9's order) at the unit direction d
+// (Ramamoorthi & Hanrahan 2001, eq. 3; normalizations to f32 precision).
+fn sh9_basis(d: vec3<f32>, k: u32) -> f32 {
+    if (k == 0u) {
+        return 0.2820947918;
+    } else if (k == 1u) {
+        return 0.4886025119 * d.y;
+    } else if (k == 2u) {
+        return 0.4886025119 * d.z;
+    } else if (k == 3u) {
+        return 0.4886025119 * d.x;
+    } else if (k == 4u) {
+        return 1.0925484306 * d.x * d.y;
+    } else if (k == 5u) {
+        return 1.0925484306 * d.y * d.z;
+    } else if (k == 6u) {
+        return 0.3153915653 * (3.0 * d.z * d.z - 1.0);
+    } else if (k == 7u) {
+        return 1.0925484306 * d.x * d.z;
+    }
+    return 0.5462742153 * (d.x * d.x - d.y * d.y);
+}
+
+// One face's share of the environment's projection onto the spherical harmonic `coefficient`:
+// the sum over the face's level-0 texels of L Y_k d omega, L fetched at the texel's centre (where
+// a bilinear fetch returns the texel itself) and d omega = (2 / w)^2 / (1 + x^2 + y^2)^(3/2),
+// the solid angle of the texel's face area seen from the cube's centre by the midpoint rule.
+// (The exact solid angle is a difference of four atan terms, which WGSL's atan2, 4096 ULP, ruins
+// for small texels.) Summed over the six faces: c_k = integral of L Y_k, the input of
+// irradiance_sh9.
+fn sh9_projection(environment: texture_cube<f32>, environment_sampler: sampler, face: f32, coefficient: f32) -> vec3<f32> {
+    let w = textureDimensions(environment).x;
+    let texel_area = 4.0 / f32(w * w);
+    let f = u32(face);
+    let k = u32(coefficient);
+    var sum = vec3<f32>(0.0);
+    for (var j = 0u; j < w; j++) {
+        for (var i = 0u; i < w; i++) {
+            let d = face_direction(f, (f32(i) + 0.5) / f32(w), (f32(j) + 0.5) / f32(w));
+            let sqr_length = dot(d, d);
+            let solid_angle = texel_area * inverseSqrt(sqr_length) / sqr_length;
+            let radiance = textureSampleLevel(environment, environment_sampler, d, 0.0).rgb;
+            sum += radiance * (sh9_basis(d * inverseSqrt(sqr_length), k) * solid_angle);
+        }
+    }
+    return sum;
+}

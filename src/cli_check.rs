@@ -122,15 +122,22 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
     if a.kernels.is_empty() && !a.no_bakes && program.function("prefiltered_radiance").is_some() {
         for name in ["white", "sun", "courtyard"] {
             let env = harness::environment::load(name, 32).map_err(Failure::usage)?;
-            let checked = harness::bake::check_prefilter(&gpu, &program, name, &env.cube, 5, 64)
-                .map_err(|e| Failure::usage(e.0))?;
+            let mut checked =
+                harness::bake::check_prefilter(&gpu, &program, name, &env.cube, 5, 64)
+                    .map_err(|e| Failure::usage(e.0))?;
+            if program.function("sh9_projection").is_some() {
+                checked.push(
+                    harness::bake::check_sh9(&gpu, &program, name, &env.cube)
+                        .map_err(|e| Failure::usage(e.0))?,
+                );
+            }
             for b in &checked {
                 eprintln!(
-                    "bake prefiltered_radiance {:<10} level {} (r {:.2}): {} texels, {} channels outside the bound, worst {:.2e} of it  {}",
+                    "bake {} {:<10} {}: {} values, {} outside the bound, worst {:.2e} of it  {}",
+                    b.function,
                     b.environment,
-                    b.level,
-                    b.roughness,
-                    b.texels,
+                    b.part,
+                    b.values,
                     b.outside,
                     b.worst_ratio,
                     if b.pass() { "PASS" } else { "FAIL" }

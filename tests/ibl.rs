@@ -850,3 +850,58 @@ fn cached_bakes_are_not_recomputed() {
     assert_eq!(calls, 2, "a different hash did not compute");
     assert_eq!(other, vec![2.0]);
 }
+
+// ---------------------------------------------------------------------------------------------
+// The SH projection on the GPU
+
+/// Each face's share of the GPU's projection lies within `check_sh9`'s derived bound of the
+/// twin, on the furnace, the sun and a real map; a projection whose solid angle forgets the
+/// foreshortening (dω ∝ 1/|d|² instead of 1/|d|³) falls outside.
+#[test]
+fn the_sh9_projection_on_the_gpu_is_within_its_bound_of_the_twin() {
+    let gpu = common::gpu();
+    let program = Program::compile(Source::shipped()).unwrap();
+    for name in ["white", "sun", "courtyard"] {
+        let env = load(name, 16).unwrap();
+        let c = harness::bake::check_sh9(gpu, &program, name, &env.cube).unwrap();
+        assert!(c.pass(), "{name}: {c:?}");
+        let wrong = mutated(
+            "ibl_bake.wgsl",
+            &[(
+                "texel_area * inverseSqrt(sqr_length) / sqr_length",
+                "texel_area / sqr_length",
+            )],
+        );
+        let c = harness::bake::check_sh9(gpu, &wrong, name, &env.cube).unwrap();
+        assert!(!c.pass(), "{name}: the mutant passed: {c:?}");
+    }
+}
+
+/// The midpoint rule of `sh9_projection` converges to `project_sh9`'s exact solid angles as
+/// O(w⁻²): doubling the face width quarters the difference (a smooth integrand: the error of
+/// the midpoint rule is h²/24 times the second derivative, per texel, Σ over texels), so the
+/// ratio of the differences at w = 16 and 32 lies between 3 and 5.
+#[test]
+fn the_sh9_midpoint_rule_converges_as_the_square_of_the_texel() {
+    let sky = |d: [f64; 3]| {
+        let l = 1.0 + 0.5 * d[1] + 0.3 * d[0] * d[2] + 0.2 * (3.0 * d[2] * d[2] - 1.0);
+        [l, 0.5 * l, 0.25 * l]
+    };
+    let difference = |w: usize| {
+        let cube = Cubemap::from_function(w, 8, sky);
+        let exact = project_sh9(&cube);
+        (0..9)
+            .map(|k| {
+                let mid: f64 = (0..6)
+                    .map(|f| cpu_ref::ibl_bake::sh9_projection(&cube, f, k)[0])
+                    .sum();
+                (mid - exact[k][0]).abs()
+            })
+            .fold(0.0, f64::max)
+    };
+    let (d16, d32) = (difference(16), difference(32));
+    assert!(
+        d32 > 0.0 && (3.0..5.0).contains(&(d16 / d32)),
+        "{d16:e} {d32:e}"
+    );
+}

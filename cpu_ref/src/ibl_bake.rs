@@ -203,3 +203,23 @@ pub fn project_sh9(environment: &Cubemap) -> [[f64; 3]; 9] {
     }
     c
 }
+
+/// One face's share of the projection onto spherical harmonic k by the midpoint rule over its
+/// level-0 texels: Σ L Yₖ(d) (2/w)² / (1 + x² + y²)^{3/2} (a texel's face area seen from the
+/// cube's centre at distance √(1 + x² + y²), foreshortened by 1/√(1 + x² + y²)). Its error
+/// against `project_sh9`'s exact solid angles is O(w⁻²).
+pub fn sh9_projection(environment: &Cubemap, face: usize, coefficient: usize) -> [f64; 3] {
+    let level = &environment.levels[0];
+    let w = level.width;
+    let mut sum = [0.0; 3];
+    for (k, t) in level.faces[face].iter().enumerate() {
+        let centre = |x: usize| (x as f64 + 0.5) / w as f64;
+        let (s, u) = (centre(k % w), centre(k / w));
+        let (x, y) = (2.0 * s - 1.0, 2.0 * u - 1.0);
+        let solid_angle = 4.0 / (w * w) as f64 / (1.0 + x * x + y * y).powf(1.5);
+        let d = normalize(face_direction(face, s, u));
+        let basis = sh9_basis(Vec3::new(d[0], d[1], d[2]))[coefficient];
+        (0..3).for_each(|c| sum[c] += t[c] as f64 * basis * solid_angle);
+    }
+    sum
+}

@@ -9,7 +9,9 @@ use crate::check::{compile_wrapper, PrepareError};
 use crate::gpu::Gpu;
 use crate::shader::Program;
 use cpu_ref::cubemap::{face_direction, normalize, Cubemap, Level};
-use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance, prefiltered_radiance_error_bound};
+use cpu_ref::ibl_bake::{
+    dfg_integrals, prefiltered_radiance, prefiltered_radiance_error_bound, sh9_projection,
+};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -284,26 +286,79 @@ pub fn cached(
     Ok((values, false))
 }
 
-/// A prefiltered level baked on the GPU against its f64 twin: every texel within the error bound
-/// derived from the device's filtering precision (`prefiltered_radiance_error_bound`).
+/// A bake's output on the GPU against its f64 twin: every value within the error bound derived
+/// from f32 arithmetic and the device's filtering precision.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct BakeCheck {
+    /// The WGSL function that baked it.
+    pub function: String,
     pub environment: String,
-    pub level: usize,
-    pub roughness: f64,
-    pub texels: usize,
-    /// Texel channels outside the bound.
+    /// Which part: a prefiltered level and its roughness, or a spherical harmonic.
+    pub part: String,
+    /// Values compared (texel channels, or coefficient channels per face).
+    pub values: usize,
+    /// Values outside the bound.
     pub outside: usize,
-    /// The largest |GPU − CPU| / bound over the level's texel channels.
+    /// The largest |GPU − CPU| / bound.
     pub worst_ratio: f64,
-    /// Where: (face, i, j), GPU and CPU values of that channel, and the bound.
-    pub worst: (usize, usize, usize, f64, f64, f64),
+    /// Where, and the GPU's and CPU's values there with the bound.
+    pub worst: (String, f64, f64, f64),
 }
 
 impl BakeCheck {
     pub fn pass(&self) -> bool {
         self.outside == 0
     }
+}
+
+/// Tally (where, gpu, cpu, bound) comparisons into a check.
+fn tally(
+    function: &str,
+    environment: &str,
+    part: String,
+    rows: Vec<(String, f64, f64, f64)>,
+) -> BakeCheck {
+    let ratio = |g: f64, c: f64, b: f64| {
+        let e = (g - c).abs();
+        if e == 0.0 {
+            0.0
+        } else if b > 0.0 {
+            e / b
+        } else {
+            f64::INFINITY
+        }
+    };
+    let outside = rows.iter().filter(|r| !((r.1 - r.2).abs() <= r.3)).count();
+    let worst = rows
+        .iter()
+        .max_by(|a, b| {
+            let (x, y) = (ratio(a.1, a.2, a.3), ratio(b.1, b.2, b.3));
+            x.partial_cmp(&y).unwrap_or(if x.is_nan() {
+                std::cmp::Ordering::Greater
+            } else {
+                std::cmp::Ordering::Less
+            })
+        })
+        .cloned()
+        .unwrap_or((String::new(), 0.0, 0.0, 0.0));
+    BakeCheck {
+        function: function.into(),
+        environment: environment.into(),
+        part,
+        values: rows.len(),
+        outside,
+        worst_ratio: ratio(worst.1, worst.2, worst.3),
+        worst,
+    }
+}
+
+fn filter_precision(gpu: &Gpu) -> Result<(u32, u32), PrepareError> {
+    gpu.filter_precision.ok_or_else(|| {
+        PrepareError(format!(
+            "adapter {} does not report its filtering precision (a Vulkan adapter does)",
+            gpu.info.name
+        ))
+    })
 }
 
 /// Check the GPU's prefiltered levels of `environment` against the CPU twin, texel by texel.
@@ -315,23 +370,17 @@ pub fn check_prefilter(
     levels: usize,
     samples: u32,
 ) -> Result<Vec<BakeCheck>, PrepareError> {
-    let (sub_texel, mipmap) = gpu.filter_precision.ok_or_else(|| {
-        PrepareError(format!(
-            "adapter {} does not report its filtering precision (a Vulkan adapter does)",
-            gpu.info.name
-        ))
-    })?;
+    let (sub_texel, mipmap) = filter_precision(gpu)?;
     let baked = prefilter_gpu(gpu, program, environment, levels, samples)?;
     Ok((1..baked.levels.len())
         .map(|m| {
             let level = &baked.levels[m];
             let w = level.width;
             let r = level_roughness(m, baked.levels.len()) as f32 as f64;
-            let directions = level_directions(w);
-            let rows: Vec<(usize, f64, (usize, usize, usize, f64, f64, f64))> = directions
+            let rows: Vec<(String, f64, f64, f64)> = level_directions(w)
                 .par_iter()
                 .enumerate()
-                .map(|(k, d)| {
+                .flat_map_iter(|(k, d)| {
                     let d = d.map(|x| x as f32 as f64);
                     let cpu = prefiltered_radiance(environment, d, r, samples as f64);
                     let bound = prefiltered_radiance_error_bound(
@@ -343,48 +392,109 @@ pub fn check_prefilter(
                         mipmap,
                     );
                     let g = level.faces[k / (w * w)][k % (w * w)];
-                    let mut outside = 0;
-                    let mut worst = (0.0, (0, 0, 0, 0.0, 0.0, 0.0));
-                    for c in 0..3 {
-                        let e = (g[c] as f64 - cpu[c]).abs();
-                        outside += usize::from(!(e <= bound[c]));
-                        let ratio = if bound[c] > 0.0 {
-                            e / bound[c]
-                        } else if e == 0.0 {
-                            0.0
-                        } else {
-                            f64::INFINITY
-                        };
-                        if ratio > worst.0 || ratio.is_nan() {
-                            let t = k % (w * w);
-                            worst = (
-                                ratio,
-                                (k / (w * w), t % w, t / w, g[c] as f64, cpu[c], bound[c]),
-                            );
-                        }
-                    }
-                    (outside, worst.0, worst.1)
+                    let (face, t) = (k / (w * w), k % (w * w));
+                    (0..3).map(move |c| {
+                        (
+                            format!("face {face}, texel ({}, {}), channel {c}", t % w, t / w),
+                            g[c] as f64,
+                            cpu[c],
+                            bound[c],
+                        )
+                    })
                 })
                 .collect();
-            let (worst_ratio, worst) =
-                rows.iter()
-                    .map(|r| (r.1, r.2))
-                    .fold((0.0, (0, 0, 0, 0.0, 0.0, 0.0)), |a, b| {
-                        if b.0 > a.0 || b.0.is_nan() {
-                            b
-                        } else {
-                            a
-                        }
-                    });
-            BakeCheck {
-                environment: name.to_string(),
-                level: m,
-                roughness: r,
-                texels: directions.len(),
-                outside: rows.iter().map(|r| r.0).sum(),
-                worst_ratio,
-                worst,
-            }
+            tally(
+                "prefiltered_radiance",
+                name,
+                format!("level {m} (r {r:.2})"),
+                rows,
+            )
         })
         .collect())
+}
+
+/// The names of the nine spherical harmonics, in irradiance_sh9's order.
+pub const SH9_NAMES: [&str; 9] = [
+    "Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22",
+];
+
+/// The environment's nine SH coefficients projected on the GPU (`sh9_projection`, one dispatch of
+/// 6 faces × 9 harmonics), and each face's share.
+pub fn project_sh9_gpu(
+    gpu: &Gpu,
+    program: &Program,
+    environment: &Cubemap,
+) -> Result<([[f64; 3]; 9], Vec<[f32; 3]>), PrepareError> {
+    let k = compile(gpu, program, "sh9_projection")?;
+    let texture = gpu.upload_cube(environment).map_err(PrepareError)?;
+    let args: Vec<f32> = (0..54)
+        .flat_map(|i| [(i / 9) as f32, (i % 9) as f32])
+        .collect();
+    let out = gpu.run_with(&k, &args, 54, Some(&texture));
+    let shares: Vec<[f32; 3]> = out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let mut c = [[0.0; 3]; 9];
+    for (i, share) in shares.iter().enumerate() {
+        (0..3).for_each(|ch| c[i % 9][ch] += share[ch] as f64);
+    }
+    Ok((c, shares))
+}
+
+/// Check each face's share of the GPU's SH projection against `sh9_projection` in f64. Each
+/// term L Yₖ dω carries about 25u in f32 (the direction's squared length, two inverseSqrt, the
+/// midpoint solid angle, the basis, the products), the running sum of w² terms w² u of the sum of
+/// their magnitudes; and the fetch at a texel's centre may blend in its neighbours by the
+/// device's weight precision, 2^-subTexelPrecisionBits times twice their range.
+pub fn check_sh9(
+    gpu: &Gpu,
+    program: &Program,
+    name: &str,
+    environment: &Cubemap,
+) -> Result<BakeCheck, PrepareError> {
+    const U: f64 = f32::EPSILON as f64 / 2.0;
+    let (sub_texel, _) = filter_precision(gpu)?;
+    let (_, shares) = project_sh9_gpu(gpu, program, environment)?;
+    let level = &environment.levels[0];
+    let w = level.width;
+    let rows: Vec<(String, f64, f64, f64)> = (0..54)
+        .into_par_iter()
+        .flat_map_iter(|i| {
+            let (face, k) = (i / 9, i % 9);
+            let cpu = sh9_projection(environment, face, k);
+            // Σ |L Yₖ dω| and Σ |Yₖ dω| × the fetch's sensitivity, per channel
+            let (mut magnitude, mut filtering) = ([0.0; 3], [0.0; 3]);
+            for j in 0..w * w {
+                let centre = |x: usize| (x as f64 + 0.5) / w as f64;
+                let (s, t) = (centre(j % w), centre(j / w));
+                let d = face_direction(face, s, t);
+                let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+                let y = cpu_ref::ibl::sh9_basis(
+                    cpu_ref::Vec3::new(d[0], d[1], d[2]).scale(1.0 / len2.sqrt()),
+                )[k];
+                let weight = (y * 4.0 / (w * w) as f64 / len2.powf(1.5)).abs();
+                let texel = level.faces[face][j];
+                let sensitivity = level.bilinear_sensitivity(d);
+                for c in 0..3 {
+                    magnitude[c] += weight * texel[c].abs() as f64;
+                    filtering[c] += weight * sensitivity[c];
+                }
+            }
+            let g = shares[i];
+            (0..3).map(move |c| {
+                let bound = magnitude[c] * (25.0 + (w * w) as f64) * U
+                    + filtering[c] * 0.5f64.powi(sub_texel as i32);
+                (
+                    format!("face {face}, {}, channel {c}", SH9_NAMES[k]),
+                    g[c] as f64,
+                    cpu[c],
+                    bound,
+                )
+            })
+        })
+        .collect();
+    Ok(tally(
+        "sh9_projection",
+        name,
+        "9 harmonics × 6 faces".into(),
+        rows,
+    ))
 }

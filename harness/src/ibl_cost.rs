@@ -5,14 +5,16 @@
 #![allow(non_snake_case)]
 
 use crate::approximation::{beyond_noise, quantile, HeatMap};
-use crate::bake::{cached, level_roughness, prefilter_cpu, prefilter_gpu, DfgAxis, DfgTable, Hash};
+use crate::bake::{
+    cached, level_roughness, prefilter_cpu, prefilter_gpu, project_sh9_gpu, DfgAxis, DfgTable, Hash,
+};
 use crate::check::PrepareError;
 use crate::environment::load;
 use crate::gpu::Gpu;
 use crate::shader::Program;
 use cpu_ref::cubemap::{normalize, Cubemap, Level};
 use cpu_ref::ibl::{irradiance_sh9, specular_dominant_direction};
-use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance, project_sh9};
+use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
 use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::sampling::Rng;
 use cpu_ref::Vec3;
@@ -120,7 +122,7 @@ pub fn split_sum_diffuse(
     e.map(|x| x / std::f64::consts::PI * albedo)
 }
 
-/// Bake an environment's prefiltered mips on the GPU (cached) and its SH, and build its sampler.
+/// Bake an environment's prefiltered mips (cached) and its SH on the GPU, and build its sampler.
 pub fn bake(
     gpu: &Gpu,
     program: &Program,
@@ -139,7 +141,7 @@ pub fn bake(
     })
     .map_err(|e: PrepareError| e.0)?;
     let ld = unflatten(&flat, s.face_width, s.levels);
-    let sh = project_sh9(&env.cube);
+    let (sh, _) = project_sh9_gpu(gpu, program, &env.cube).map_err(|e| e.0)?;
     let sampler = EnvironmentSampler::new(&env.cube);
     Ok((
         Baked {

@@ -290,17 +290,18 @@ pub fn ibl_page(c: &IblCost, adapter: &AdapterReport, command: &str) -> String {
 /// The bakes checked GPU against CPU.
 pub fn bakes_section(bakes: &[BakeCheck]) -> String {
     let mut h = String::from(
-        "<h2 id=bakes>Bakes: GPU against CPU</h2><p>Each prefiltered level baked on the GPU by \
-<code>prefiltered_radiance</code>, against its f64 twin in cpu_ref on the same f32 directions: every \
-texel channel must lie within the error bound derived from the adapter's filtering precision \
-(subTexelPrecisionBits, mipmapPrecisionBits) and f32 arithmetic.</p><table><tr><th class=l>environment</th>\
-<th>level</th><th>r</th><th>texels</th><th>outside the bound</th><th>worst |GPU − CPU| / bound</th><th class=l>where (face, i, j): GPU, CPU, bound</th><th>verdict</th></tr>",
+        "<h2 id=bakes>Bakes: GPU against CPU</h2><p>Each bake's output on the GPU (the prefiltered \
+levels by <code>prefiltered_radiance</code>, each face's share of the SH projection by \
+<code>sh9_projection</code>) against its f64 twin in cpu_ref on the same f32 inputs: every value \
+must lie within the error bound derived from f32 arithmetic and the adapter's filtering precision \
+(subTexelPrecisionBits, mipmapPrecisionBits).</p><table><tr><th class=l>bake</th><th class=l>environment</th>\
+<th class=l>part</th><th>values</th><th>outside the bound</th><th>worst |GPU − CPU| / bound</th><th class=l>where: GPU, CPU, bound</th><th>verdict</th></tr>",
     );
     for b in bakes {
-        let (f, i, j, g, c, e) = b.worst;
+        let (at, g, c, e) = &b.worst;
         h.push_str(&format!(
-            "<tr><td class=l>{}</td><td>{}</td><td>{:.3}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td class=l>({f}, {i}, {j}): {g:.6e}, {c:.6e}, {e:.2e}</td><td>{}</td></tr>",
-            escape(&b.environment), b.level, b.roughness, b.texels, b.outside, b.worst_ratio,
+            "<tr><td class=l><code>{}</code></td><td class=l>{}</td><td class=l>{}</td><td>{}</td><td>{}</td><td>{:.2e}</td><td class=l>{}: {g:.6e}, {c:.6e}, {e:.2e}</td><td>{}</td></tr>",
+            escape(&b.function), escape(&b.environment), escape(&b.part), b.values, b.outside, b.worst_ratio, escape(at),
             if b.pass() { "<span class=pass>PASS</span>" } else { "<span class=fail>FAIL</span>" }
         ));
     }
