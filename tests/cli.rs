@@ -199,7 +199,7 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
             String::from_utf8_lossy(&out.stderr).to_string(),
         )
     };
-    let (code, err) = run(&[
+    let bake = [
         "bake",
         "sunset",
         "--size",
@@ -212,7 +212,8 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
         "16",
         "--out",
         &d,
-    ]);
+    ];
+    let (code, err) = run(&bake);
     assert_eq!(code, 0, "{err}");
     let out = std::path::Path::new(&d);
     for f in [
@@ -233,20 +234,7 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
     let level0 = images::read(&out.join("prefiltered-0.exr")).unwrap();
     assert_eq!((level0.width, level0.height), (96, 16));
     // the second run comes from the cache
-    let (code, err) = run(&[
-        "bake",
-        "sunset",
-        "--size",
-        "16",
-        "--levels",
-        "3",
-        "--samples",
-        "64",
-        "--dfg-size",
-        "16",
-        "--out",
-        &d,
-    ]);
+    let (code, err) = run(&bake);
     assert_eq!(code, 0);
     assert!(err.contains("from the cache"), "{err}");
     // bad input: exit 2, naming the file and the problem

@@ -759,17 +759,7 @@ fn a_vertical_cross_round_trips() {
     // the texel's value is the painted function at its centre (f32-rounded), d within √2/f
     // of that centre
     let tol = 0.5 * texel_diameter(f) + 4.0 * 3.0 * U;
-    let mut rng = Rng(3);
-    for d in face_directions(&mut rng) {
-        let got = texel_at(&env.cube.levels[0], d);
-        let want = paint(d);
-        for c in 0..3 {
-            assert!(
-                (got[c] - want[c]).abs() as f64 <= tol,
-                "direction {d:?}: cube {got:?} against the painted {want:?} (tolerance {tol})"
-            );
-        }
-    }
+    assert_painted(&env.cube.levels[0], tol, Rng(3));
 }
 
 /// An equirectangular map painted through `equirect_direction` round-trips the same way. A
@@ -793,9 +783,14 @@ fn an_equirectangular_map_round_trips() {
     let env = load(path.to_str().unwrap(), w).unwrap();
     let cell = ((2.0 * PI / width as f64).powi(2) + (PI / height as f64).powi(2)).sqrt();
     let tol = texel_diameter(w) + cell + 4.0 * 3.0 * U;
-    let mut rng = Rng(4);
+    assert_painted(&env.cube.levels[0], tol, Rng(4));
+}
+
+/// The cube's texels under random directions on every face are the painted function there,
+/// within `tol`.
+fn assert_painted(level: &Level, tol: f64, mut rng: Rng) {
     for d in face_directions(&mut rng) {
-        let got = texel_at(&env.cube.levels[0], d);
+        let got = texel_at(level, d);
         let want = paint(d);
         for c in 0..3 {
             assert!(
