@@ -2,7 +2,8 @@
 
 use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs};
 use cpu_ref::Envelope;
-use harness::check::{interpret, prepare, reflect};
+use harness::check::{interpret_with, prepare, reflect, VULKAN_MINIMUM_FILTER_PRECISION};
+use harness::interp::Resources;
 use harness::kernel::{find, registry};
 use std::path::PathBuf;
 
@@ -10,7 +11,8 @@ use std::path::PathBuf;
 pub enum Backend {
     /// The shader on the GPU, through the generated wrapper.
     Gpu,
-    /// The shader's IR interpreted on the CPU in f32, with its WGSL f32 envelope as lo/hi columns.
+    /// The shader's IR interpreted on the CPU in f32, with its WGSL f32 envelope as lo/hi columns
+    /// (a texture is filtered with Vulkan's minimum precision, 4 bits: no adapter is asked).
     Cpu,
     /// pbrcheck's reference in f64.
     Ref,
@@ -129,7 +131,7 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             let program = load_program(&a.shader)?;
             let gpu = open_gpu(&a.gpu)?;
             let p = prepare(kernel, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
-            let out = gpu.run(&p.gpu, &flat, n);
+            let out = p.run_gpu(&gpu, &flat, n);
             for (i, c) in cells.iter_mut().enumerate() {
                 c.extend(out[i * w..(i + 1) * w].iter().map(|x| format!("{x:e}")));
             }
@@ -137,8 +139,17 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
         Backend::Cpu => {
             let program = load_program(&a.shader)?;
             let r = reflect(&kernel, &program).map_err(|e| Failure::usage(e.0))?;
-            let point = interpret::<f32>(&program, &r, &flat, n).map_err(Failure::usage)?;
-            let env = interpret::<Envelope>(&program, &r, &flat, n).map_err(Failure::usage)?;
+            // A sampling kernel's texture, filtered with Vulkan's minimum precision: no adapter
+            // is asked, so the envelope allows any conforming one.
+            let cube = kernel.environment().map_err(Failure::usage)?;
+            let resources = cube
+                .as_ref()
+                .map(|c| Resources::cube(c, VULKAN_MINIMUM_FILTER_PRECISION));
+            let res = resources.as_ref();
+            let point =
+                interpret_with::<f32>(&program, &r, &flat, n, res).map_err(Failure::usage)?;
+            let env =
+                interpret_with::<Envelope>(&program, &r, &flat, n, res).map_err(Failure::usage)?;
             for s in &outs {
                 header.push(format!("lo{}", &s[3..]));
                 header.push(format!("hi{}", &s[3..]));
@@ -152,9 +163,14 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             }
         }
         Backend::Ref => {
+            let cube = kernel.environment().map_err(Failure::usage)?;
             for (i, c) in cells.iter_mut().enumerate() {
                 let a: Vec<f64> = rows[i].iter().map(|&x| x as f64).collect();
-                c.extend((kernel.twin.f64)(&a).iter().map(|x| format!("{x:e}")));
+                let value = match (kernel.sampled, &cube) {
+                    (Some(s), Some(cube)) => (s.twin)(cube, &a),
+                    _ => (kernel.twin.f64)(&a),
+                };
+                c.extend(value.iter().map(|x| format!("{x:e}")));
             }
         }
     }

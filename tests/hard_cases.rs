@@ -40,6 +40,7 @@ fn every_kernel_passes_every_verdict_on_the_catalog() {
     }
 }
 
+/// Non-negative unless the kernel's result is signed (a direction, an SH coefficient).
 #[test]
 fn results_are_finite_and_non_negative_on_the_catalog() {
     let (gpu, program) = (common::gpu(), common::shipped());
@@ -49,7 +50,7 @@ fn results_are_finite_and_non_negative_on_the_catalog() {
         let a = harness::check::arguments(&p.kernel, &catalog());
         let (si, so) = (p.kernel.in_stride(), p.kernel.out_stride());
         let n = a.args.len().checked_div(si).unwrap_or(1);
-        let out = gpu.run(&p.gpu, &a.args, n);
+        let out = p.run_gpu(gpu, &a.args, n);
         let mut checked = 0;
         for i in 0..n {
             if si != 0 && !a.in_domain[i] {
@@ -58,7 +59,8 @@ fn results_are_finite_and_non_negative_on_the_catalog() {
             checked += 1;
             let r = &out[i * so..(i + 1) * so];
             assert!(
-                r.iter().all(|x| x.is_finite() && *x >= 0.0),
+                r.iter()
+                    .all(|x| x.is_finite() && (p.kernel.signed || *x >= 0.0)),
                 "{name}: {r:?} at args {:?}",
                 &a.args[i * si..(i + 1) * si]
             );

@@ -19,8 +19,9 @@ use harness::bake::{cached, level_roughness, prefilter_gpu, DfgAxis, DfgTable, H
 use harness::environment::load;
 use harness::shader::{Program, Source, SHIPPED};
 use images::Image;
+use std::cmp::Ordering;
 use std::f64::consts::PI;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 /// f32's unit roundoff.
@@ -108,10 +109,16 @@ fn prefilter_against_twin(env: &Cubemap, baked: &Cubemap) -> (f64, usize, String
             for c in 0..3 {
                 let e = (gpu[c] as f64 - cpu[c]).abs();
                 let ratio = e / bound[c];
-                if !(e <= bound[c]) {
+                if !matches!(
+                    e.partial_cmp(&bound[c]),
+                    Some(Ordering::Less | Ordering::Equal)
+                ) {
                     outside += 1;
                 }
-                if !(ratio <= worst) {
+                if !matches!(
+                    ratio.partial_cmp(&worst),
+                    Some(Ordering::Less | Ordering::Equal)
+                ) {
                     worst = ratio;
                     where_ = format!(
                         "level {m} (r = {r}) direction {d:?} channel {c}: gpu {} cpu {} bound {}",
@@ -557,12 +564,11 @@ fn sh9_of_a_constant_environment_gives_pi_l() {
     for _ in 0..50 {
         let n = rng.direction();
         let e = irradiance(&c, n);
-        for ch in 0..3 {
-            worst = worst.max((e[ch] - PI * l).abs() / bound);
+        for ec in e {
+            worst = worst.max((ec - PI * l).abs() / bound);
             assert!(
-                (e[ch] - PI * l).abs() <= bound,
-                "n {n:?}: E = {} against π L = {} (bound {bound})",
-                e[ch],
+                (ec - PI * l).abs() <= bound,
+                "n {n:?}: E = {ec} against π L = {} (bound {bound})",
                 PI * l
             );
         }
@@ -638,7 +644,7 @@ fn scratch(name: &str) -> PathBuf {
     dir.join(name)
 }
 
-fn expect_error(path: &PathBuf, what: &str) {
+fn expect_error(path: &Path, what: &str) {
     let spec = path.to_str().unwrap();
     match load(spec, 8) {
         Ok(_) => panic!("{spec} loaded"),
@@ -732,7 +738,8 @@ fn texel_diameter(w: usize) -> f64 {
 fn a_vertical_cross_round_trips() {
     let f = 16;
     // (column, row) → (centre, right, down): derived from the layout above, not copied.
-    let faces: [((usize, usize), [f64; 3], [f64; 3], [f64; 3]); 6] = [
+    type Face = ((usize, usize), [f64; 3], [f64; 3], [f64; 3]);
+    let faces: [Face; 6] = [
         ((1, 1), [0.0, 0.0, -1.0], [1.0, 0.0, 0.0], [0.0, -1.0, 0.0]),
         ((0, 1), [-1.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, -1.0, 0.0]),
         ((2, 1), [1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, -1.0, 0.0]),

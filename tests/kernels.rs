@@ -123,6 +123,8 @@ kernel_tests! {
     ibl_specular: "ibl_specular",
     irradiance_sh9: "irradiance_sh9",
     dfg_integrals: "dfg_integrals",
+    prefiltered_radiance: "prefiltered_radiance",
+    sh9_projection: "sh9_projection",
 }
 
 #[test]

@@ -328,7 +328,14 @@ fn tally(
             f64::INFINITY
         }
     };
-    let outside = rows.iter().filter(|r| !((r.1 - r.2).abs() <= r.3)).count();
+    // NaN counts as outside
+    let within = |r: &&(String, f64, f64, f64)| {
+        matches!(
+            (r.1 - r.2).abs().partial_cmp(&r.3),
+            Some(std::cmp::Ordering::Less | std::cmp::Ordering::Equal)
+        )
+    };
+    let outside = rows.iter().filter(|r| !within(r)).count();
     let worst = rows
         .iter()
         .max_by(|a, b| {
@@ -413,6 +420,9 @@ pub fn check_prefilter(
         .collect())
 }
 
+/// Nine SH coefficients, RGB each, in irradiance_sh9's order.
+pub type Sh9 = [[f64; 3]; 9];
+
 /// The names of the nine spherical harmonics, in irradiance_sh9's order.
 pub const SH9_NAMES: [&str; 9] = [
     "Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22",
@@ -424,7 +434,7 @@ pub fn project_sh9_gpu(
     gpu: &Gpu,
     program: &Program,
     environment: &Cubemap,
-) -> Result<([[f64; 3]; 9], Vec<[f32; 3]>), PrepareError> {
+) -> Result<(Sh9, Vec<[f32; 3]>), PrepareError> {
     let k = compile(gpu, program, "sh9_projection")?;
     let texture = gpu.upload_cube(environment).map_err(PrepareError)?;
     let args: Vec<f32> = (0..54)

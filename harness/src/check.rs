@@ -4,10 +4,12 @@
 use crate::cases::{geometry, Phys};
 use crate::dispatch::GpuKernel;
 use crate::gpu::Gpu;
-use crate::interp::{Interp, Val};
+use crate::interp::{Filter, Interp, Resources, Val};
 use crate::kernel::Kernel;
 use crate::shader::{Program, Reflected, Ty};
+use crate::texture::CubeTexture;
 use crate::verdict::{judge, ApproxCost, CaseRecord, KernelStats, Verdict};
+use cpu_ref::cubemap::Cubemap;
 use cpu_ref::{Envelope, Interval, Real};
 use rayon::prelude::*;
 
@@ -18,6 +20,28 @@ pub struct Prepared {
     pub gpu: GpuKernel,
     /// The composed WGSL the GPU ran (library + generated wrapper).
     pub wgsl: String,
+    /// For a kernel that samples a cube texture: its environment, and the same on the GPU.
+    pub environment: Option<(Cubemap, CubeTexture)>,
+}
+
+/// Vulkan's required minimum filtering precision (subTexelPrecisionBits, mipmapPrecisionBits),
+/// for an envelope computed without asking an adapter.
+pub const VULKAN_MINIMUM_FILTER_PRECISION: (u32, u32) = (4, 4);
+
+impl Prepared {
+    /// Run on the GPU, with the kernel's texture bound when it samples one.
+    pub fn run_gpu(&self, gpu: &Gpu, args: &[f32], n: usize) -> Vec<f32> {
+        gpu.run_with(&self.gpu, args, n, self.environment.as_ref().map(|e| &e.1))
+    }
+    /// What the interpreter binds: the environment, filtered with the adapter's precision.
+    pub fn resources(&self, gpu: &Gpu) -> Option<Resources<'_>> {
+        let precision = gpu
+            .filter_precision
+            .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
+        self.environment
+            .as_ref()
+            .map(|e| Resources::cube(&e.0, precision))
+    }
 }
 
 /// Why a kernel cannot be checked in a given program.
@@ -91,7 +115,15 @@ pub fn compile_wrapper(
 pub fn prepare(kernel: Kernel, program: &Program, gpu: &Gpu) -> Result<Prepared, PrepareError> {
     let reflected = reflect(&kernel, program)?;
     let (g, wgsl) = compile_wrapper(program, &reflected, kernel.name, gpu)?;
+    let environment = match kernel.environment().map_err(PrepareError)? {
+        Some(cube) => {
+            let texture = gpu.upload_cube(&cube).map_err(PrepareError)?;
+            Some((cube, texture))
+        }
+        None => None,
+    };
     Ok(Prepared {
+        environment,
         kernel,
         reflected,
         gpu: g,
@@ -143,10 +175,35 @@ pub fn interpret<R: Real>(
     args: &[f32],
     n: usize,
 ) -> Result<Vec<R>, String> {
+    interpret_with(program, reflected, args, n, None)
+}
+
+/// `interpret` for a function that may take a cube texture and a sampler: every
+/// `texture_cube<f32>` parameter is bound to `resources.cubes[0]` and every sampler to the
+/// trilinear sampler, as the generated wrapper binds them (harness/src/texture.rs). Without
+/// resources, sampling is an error naming the line.
+pub fn interpret_with<R: Real>(
+    program: &Program,
+    reflected: &Reflected,
+    args: &[f32],
+    n: usize,
+    resources: Option<&Resources>,
+) -> Result<Vec<R>, String> {
     let stride = reflected.in_stride();
     let mut vals = Vec::with_capacity(reflected.params.len());
     let mut k = 0;
     for (_, t) in &reflected.params {
+        match t {
+            Ty::TextureCube => {
+                vals.push(Val::Cube(0));
+                continue;
+            }
+            Ty::Sampler => {
+                vals.push(Val::Sampler(Filter::Trilinear));
+                continue;
+            }
+            _ => {}
+        }
         let w = t.width();
         let cols: Vec<Vec<R>> = (0..w)
             .map(|c| {
@@ -159,12 +216,14 @@ pub fn interpret<R: Real>(
         k += w;
     }
     let interp = Interp::new(&program.module);
-    let out = interp
-        .call::<R>(reflected.handle, vals, n)
-        .map_err(|e| match e.offset {
-            Some(o) => format!("{}: {e}", program.locate(o)),
-            None => e.to_string(),
-        })?;
+    let out = match resources {
+        Some(r) => interp.call_with::<R>(reflected.handle, vals, n, r),
+        None => interp.call::<R>(reflected.handle, vals, n),
+    }
+    .map_err(|e| match e.offset {
+        Some(o) => format!("{}: {e}", program.locate(o)),
+        None => e.to_string(),
+    })?;
     let cols = out
         .into_floats()
         .ok_or_else(|| "the function does not return floats".to_string())?;
@@ -188,6 +247,18 @@ pub fn cpu_side(
     args: &[f32],
     n: usize,
 ) -> Result<CpuResults, String> {
+    cpu_side_with(program, reflected, kernel, args, n, None)
+}
+
+/// `cpu_side` with the textures a kernel samples bound (see `interpret_with`).
+pub fn cpu_side_with(
+    program: &Program,
+    reflected: &Reflected,
+    kernel: &Kernel,
+    args: &[f32],
+    n: usize,
+    resources: Option<&Resources>,
+) -> Result<CpuResults, String> {
     let stride = reflected.in_stride();
     let out_w = reflected.out_stride();
     let chunks: Vec<(usize, usize)> = (0..n)
@@ -198,13 +269,27 @@ pub fn cpu_side(
         .par_iter()
         .map(|&(s, m)| {
             let a = &args[s * stride..(s + m) * stride];
-            let env = interpret::<Envelope>(program, reflected, a, m)?;
-            let math = interpret::<Interval>(program, reflected, a, m)?;
+            let env = interpret_with::<Envelope>(program, reflected, a, m, resources)?;
+            let math = interpret_with::<Interval>(program, reflected, a, m, resources)?;
             let mut reference = Vec::with_capacity(m * out_w);
             let mut buf = vec![Interval::zero(); stride];
             for i in 0..m {
+                let row = &a[i * stride..(i + 1) * stride];
+                if let (Some(s), Some(r)) = (kernel.sampled, resources) {
+                    // The f64 twin rounds each of its few thousand operations by 2⁻⁵³: 1e-12
+                    // relative holds them with room to spare.
+                    let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
+                    reference.extend((s.twin)(r.cubes[0], &x).into_iter().map(|v| {
+                        let pad = 1e-12 * v.abs() + 1e-300;
+                        Interval {
+                            lo: v - pad,
+                            hi: v + pad,
+                        }
+                    }));
+                    continue;
+                }
                 for j in 0..stride {
-                    buf[j] = Interval::from_f32(a[i * stride + j]);
+                    buf[j] = Interval::from_f32(row[j]);
                 }
                 reference.extend((kernel.twin.interval)(&buf));
             }
@@ -242,8 +327,16 @@ pub fn run_batch(
     if n == 0 {
         return Ok(vec![]);
     }
-    let out = gpu.run(&p.gpu, &args, n);
-    let cpu = cpu_side(program, &p.reflected, &p.kernel, &args, n)?;
+    let out = p.run_gpu(gpu, &args, n);
+    let resources = p.resources(gpu);
+    let cpu = cpu_side_with(
+        program,
+        &p.reflected,
+        &p.kernel,
+        &args,
+        n,
+        resources.as_ref(),
+    )?;
     let (si, so) = (p.reflected.in_stride(), p.reflected.out_stride());
     let mut verdicts = Vec::with_capacity(n);
     for i in 0..n {

@@ -77,6 +77,7 @@ pub struct Baked {
 /// The split sum's specular radiance as a shader computes it, in f64 on the baked textures:
 /// LD fetched at lod r (levels − 1) in the mirror or the dominant direction, times
 /// f0 DFG1 + f90 DFG2 from a bilinear fetch of the table at (⟨n·v⟩, r).
+#[allow(clippy::too_many_arguments)]
 pub fn split_sum_specular(
     b: &Baked,
     dfg: &DfgTable,

@@ -9,11 +9,14 @@
 //! differently, that lane's result is indeterminate.
 //!
 //! Supported: f32 / i32 / u32 / bool scalars and vectors, constants, locals, calls, if, loop
-//! (for and while lower to it), break, continue, return, and the math built-ins shading code uses.
+//! (for and while lower to it), break, continue, return, the math built-ins shading code uses,
+//! and cube textures: `textureSampleLevel` on a `texture_cube<f32>` argument with a trilinear
+//! sampler, `textureDimensions` and `textureNumLevels` (see [`Resources`] and `sample_cube`).
 //! Anything else is an [`InterpError`] naming the construct and its source location.
 
 #![allow(clippy::needless_range_loop)] // lane loops index several parallel columns
 
+use cpu_ref::cubemap::{Cubemap, Level};
 use cpu_ref::{Real, Tri};
 use naga::{
     BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
@@ -57,6 +60,39 @@ pub enum Val<R> {
     B(Vec<Vec<Tri>>),
     /// A pointer to a local variable, or to one component of it.
     Ptr(usize, Option<usize>),
+    /// A `texture_cube<f32>` argument: the cubemap `Resources::cubes[k]`, the same for all lanes.
+    Cube(usize),
+    /// A `sampler` argument.
+    Sampler(Filter),
+}
+
+/// How a sampler filters. pbrcheck binds one kind (harness/src/texture.rs): linear within a level
+/// and linear between levels, seamless across cube faces.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Filter {
+    Trilinear,
+}
+
+/// What a function's texture arguments are bound to, for `Interp::call_with`: the same data the
+/// GPU was given, and the device's filtering precision.
+#[derive(Clone, Debug)]
+pub struct Resources<'a> {
+    /// `Val::Cube(k)` samples `cubes[k]`.
+    pub cubes: Vec<&'a Cubemap>,
+    /// Vulkan's (subTexelPrecisionBits, mipmapPrecisionBits) as the adapter reports them
+    /// (`Gpu::filter_precision`; lavapipe reports (8, 4)): the envelope of a fetch allows a
+    /// bilinear weight that far from exact, and the blend between levels likewise.
+    pub filter_precision: (u32, u32),
+}
+
+impl<'a> Resources<'a> {
+    /// One cube texture, as the generated wrapper binds it to every cube argument.
+    pub fn cube(cube: &'a Cubemap, filter_precision: (u32, u32)) -> Self {
+        Resources {
+            cubes: vec![cube],
+            filter_precision,
+        }
+    }
 }
 
 impl<R: Real> Val<R> {
@@ -65,7 +101,7 @@ impl<R: Real> Val<R> {
             Val::F(c) => c.len(),
             Val::I(c, _) => c.len(),
             Val::B(c) => c.len(),
-            Val::Ptr(..) => 0,
+            Val::Ptr(..) | Val::Cube(_) | Val::Sampler(_) => 0,
         }
     }
     fn component(&self, i: usize) -> Val<R> {
@@ -74,6 +110,7 @@ impl<R: Real> Val<R> {
             Val::I(c, s) => Val::I(vec![c[i].clone()], *s),
             Val::B(c) => Val::B(vec![c[i].clone()]),
             Val::Ptr(l, _) => Val::Ptr(*l, Some(i)),
+            Val::Cube(_) | Val::Sampler(_) => self.clone(),
         }
     }
     /// Copy lanes where `mask` holds from `src` into self.
@@ -148,7 +185,9 @@ pub struct Interp<'m> {
     pub module: &'m Module,
 }
 
-struct Frame<R> {
+struct Frame<'r, R> {
+    /// The textures and samplers bound for this call (`Interp::call_with`).
+    res: Option<&'r Resources<'r>>,
     exprs: Vec<Option<Rc<Val<R>>>>,
     locals: Vec<Val<R>>,
     args: Vec<Rc<Val<R>>>,
@@ -179,7 +218,25 @@ impl<'m> Interp<'m> {
         n: usize,
     ) -> Res<Val<R>> {
         let mask = vec![true; n];
-        self.call_masked(func, args.into_iter().map(Rc::new).collect(), &mask)
+        self.call_masked(func, args.into_iter().map(Rc::new).collect(), &mask, None)
+    }
+
+    /// `call` for a function that takes textures and samplers: their arguments are `Val::Cube(k)`
+    /// (sampling `resources.cubes[k]`) and `Val::Sampler(Filter::Trilinear)`.
+    pub fn call_with<R: Real>(
+        &self,
+        func: Handle<Function>,
+        args: Vec<Val<R>>,
+        n: usize,
+        resources: &Resources,
+    ) -> Res<Val<R>> {
+        let mask = vec![true; n];
+        self.call_masked(
+            func,
+            args.into_iter().map(Rc::new).collect(),
+            &mask,
+            Some(resources),
+        )
     }
 
     fn call_masked<R: Real>(
@@ -187,10 +244,12 @@ impl<'m> Interp<'m> {
         func: Handle<Function>,
         args: Vec<Rc<Val<R>>>,
         mask: &[bool],
+        res: Option<&Resources>,
     ) -> Res<Val<R>> {
         let f = &self.module.functions[func];
         let n = mask.len();
         let mut fr = Frame {
+            res,
             exprs: vec![None; f.expressions.len()],
             locals: Vec::with_capacity(f.local_variables.len()),
             args,
@@ -408,7 +467,7 @@ impl<'m> Interp<'m> {
                     for a in arguments {
                         args.push(self.eval(f, fr, *a, n)?);
                     }
-                    let r = self.call_masked(*function, args, &live)?;
+                    let r = self.call_masked(*function, args, &live, fr.res)?;
                     if let Some(h) = result {
                         fr.exprs[h.index()] = Some(Rc::new(r));
                     }
@@ -581,7 +640,7 @@ impl<'m> Interp<'m> {
                     Val::F(c) => Val::F(vec![c[0].clone(); k]),
                     Val::I(c, s) => Val::I(vec![c[0].clone(); k], *s),
                     Val::B(c) => Val::B(vec![c[0].clone(); k]),
-                    Val::Ptr(..) => return unsupported("splat of a pointer", span),
+                    _ => return unsupported("splat of a pointer or resource", span),
                 }
             }
             E::Swizzle {
@@ -598,7 +657,7 @@ impl<'m> Interp<'m> {
                     Val::F(c) => Val::F(idx.iter().map(|&i| c[i].clone()).collect()),
                     Val::I(c, s) => Val::I(idx.iter().map(|&i| c[i].clone()).collect(), *s),
                     Val::B(c) => Val::B(idx.iter().map(|&i| c[i].clone()).collect()),
-                    Val::Ptr(..) => return unsupported("swizzle of a pointer", span),
+                    _ => return unsupported("swizzle of a pointer or resource", span),
                 }
             }
             E::AccessIndex { base, index } => {
@@ -786,10 +845,126 @@ impl<'m> Interp<'m> {
                 }
                 cast(&v, *kind, span)?
             }
+            E::ImageSample {
+                image,
+                sampler,
+                gather,
+                coordinate,
+                array_index,
+                offset,
+                level,
+                depth_ref,
+                clamp_to_edge,
+            } => {
+                let lod = match level {
+                    naga::SampleLevel::Exact(l) => Some(*l),
+                    naga::SampleLevel::Zero => None,
+                    other => {
+                        return unsupported(
+                            format!(
+                                "texture sampling with level {} (only textureSampleLevel)",
+                                format!("{other:?}")
+                                    .split([' ', '(', '{'])
+                                    .next()
+                                    .unwrap_or("?")
+                            ),
+                            span,
+                        )
+                    }
+                };
+                if gather.is_some()
+                    || array_index.is_some()
+                    || offset.is_some()
+                    || depth_ref.is_some()
+                    || *clamp_to_edge
+                {
+                    return unsupported(
+                        "texture gathers, arrays, offsets, depth comparisons or clamp-to-edge \
+                         sampling",
+                        span,
+                    );
+                }
+                let cube = self.cube_of(f, fr, *image, n, span)?;
+                let s = self.eval(f, fr, *sampler, n)?;
+                if !matches!(&*s, Val::Sampler(Filter::Trilinear)) {
+                    return unsupported("sampling with a sampler that is not an argument", span);
+                }
+                let d = self.eval(f, fr, *coordinate, n)?;
+                let Val::F(d) = &*d else {
+                    return unsupported("a non-float texture coordinate", span);
+                };
+                let lod = match lod {
+                    Some(l) => match &*self.eval(f, fr, l, n)? {
+                        Val::F(c) => c[0].clone(),
+                        Val::I(c, _) => c[0].iter().map(|&x| R::c(x as f64)).collect(),
+                        _ => return unsupported("a level of detail of this kind", span),
+                    },
+                    None => vec![R::zero(); n],
+                };
+                let precision = fr.res.map(|r| r.filter_precision).unwrap_or((0, 0));
+                Val::F(sample_cube(cube, d, &lod, precision))
+            }
+            E::ImageQuery { image, query } => {
+                let cube = self.cube_of(f, fr, *image, n, span)?;
+                match query {
+                    naga::ImageQuery::Size { level } => {
+                        let w0 = cube.face_width() as i64;
+                        let sizes: Vec<i64> = match level {
+                            None => vec![w0; n],
+                            Some(l) => {
+                                let Val::I(l, _) = &*self.eval(f, fr, *l, n)? else {
+                                    return unsupported("a non-integer texture level", span);
+                                };
+                                let mut v = Vec::with_capacity(n);
+                                for &k in &l[0] {
+                                    // WGSL: a level outside the chain gives an indeterminate
+                                    // value, which an integer cannot carry.
+                                    if !(0..cube.levels.len() as i64).contains(&k) {
+                                        return unsupported(
+                                            "textureDimensions of a level outside the chain",
+                                            span,
+                                        );
+                                    }
+                                    v.push(cube.levels[k as usize].width as i64);
+                                }
+                                v
+                            }
+                        };
+                        Val::I(vec![sizes.clone(), sizes], false)
+                    }
+                    naga::ImageQuery::NumLevels => {
+                        Val::I(vec![vec![cube.levels.len() as i64; n]], false)
+                    }
+                    other => return unsupported(format!("the image query {other:?}"), span),
+                }
+            }
             E::CallResult(_) => return unsupported("a call result used before its call", span),
             other => return unsupported(format!("the expression {}", expr_name(other)), span),
         };
         Ok(Rc::new(v))
+    }
+
+    /// The cubemap a texture expression names.
+    fn cube_of<'r, R: Real>(
+        &self,
+        f: &Function,
+        fr: &mut Frame<'r, R>,
+        image: Handle<naga::Expression>,
+        n: usize,
+        span: Option<u32>,
+    ) -> Res<&'r Cubemap> {
+        let v = self.eval(f, fr, image, n)?;
+        let Val::Cube(k) = &*v else {
+            return unsupported("a texture that is not a texture_cube<f32> argument", span);
+        };
+        match fr.res.and_then(|r| r.cubes.get(*k).copied()) {
+            Some(c) => Ok(c),
+            None => unsupported(
+                "a texture argument with no cubemap bound to it (interpret_with / call_with \
+                 take the resources)",
+                span,
+            ),
+        }
     }
 
     /// WGSL lets an implementation reassociate chains of + and − and of × and ÷ (§"Reassociation
@@ -1380,4 +1555,349 @@ impl<R: Real> Val<R> {
     pub fn width(&self) -> usize {
         self.comps()
     }
+}
+
+// ------------------------------------------------------------ cube textures
+
+/// Cells a texel-coordinate rectangle is followed through one by one; beyond, the range of every
+/// texel it reaches bounds it (the lookup is a convex combination of texels).
+const MAX_CELLS: i64 = 64;
+
+/// How a scalar reads a fetch: a point lookup (f64, f32), the exact mathematics of the filter
+/// over a box of arguments (Interval), or everything a device of the given filtering precision
+/// may return for a box (Envelope).
+#[derive(Clone, Copy)]
+enum FetchModel {
+    Point,
+    Boxed {
+        /// Absolute error of the device's face coordinates s, t ∈ [0, 1].
+        st: f64,
+        /// The grid (divisions per texel, 2^subTexelPrecisionBits) texel coordinates snap to;
+        /// 0 for none.
+        sub_texel: f64,
+        /// The grid (2^mipmapPrecisionBits) the blend between levels snaps to; 0 for none.
+        mip: f64,
+        /// Error of the blend's own arithmetic, relative to the largest texel read.
+        arithmetic: f64,
+        /// Whether subnormal direction components may be flushed to zero (f32 devices may).
+        ftz: bool,
+    },
+}
+
+fn fetch_model<R: Real>(precision: (u32, u32)) -> FetchModel {
+    match R::NAME {
+        "f64" | "f32" => FetchModel::Point,
+        // f64 arithmetic of the projection below: a few f64 ULPs.
+        "interval" => FetchModel::Boxed {
+            st: 1e-15,
+            sub_texel: 0.0,
+            mip: 0.0,
+            arithmetic: 1e-15,
+            ftz: false,
+        },
+        _ => FetchModel::Boxed {
+            // The device projects the (exact f32) direction itself: sc / ma (a division or a
+            // reciprocal and a product, each a few f32 ULPs of a value ≤ 1), then · 0.5 + 0.5.
+            // 2⁻¹⁸ is 32 ULPs of 1: generous, and still only w · 2⁻¹⁸ texels (6e-5 at w = 16,
+            // below the weights' own 2⁻⁸).
+            st: 2f64.powi(-18),
+            sub_texel: 2f64.powi(precision.0 as i32),
+            mip: 2f64.powi(precision.1 as i32),
+            // The weighted sum of four (eight) f32 texels in f32: a few roundings of values no
+            // larger than the largest texel.
+            arithmetic: 8.0 * f32::EPSILON as f64,
+            ftz: true,
+        },
+    }
+}
+
+/// `textureSampleLevel(t, s, d, lod)` on a cube with the trilinear sampler, per lane: four
+/// columns (rgb, and alpha 1 as uploaded).
+///
+/// f64 and f32 take each lane's point: exactly `Cubemap::sample_level(d, lod)`; a zero (or
+/// non-finite) direction, which selects no face, is NaN.
+///
+/// Envelope and Interval take each lane's box of directions D = X × Y × Z and interval of lods
+/// Λ, and return an interval containing `sample_level(d', λ')` for every d' ∈ D and λ' ∈ Λ, where
+/// (for Envelope) d' and λ' also range over the device's own errors. The derivation:
+///
+/// 1. Faces. A device picks a face by comparing the magnitudes of the f32 direction it was
+///    given: face +x only where x ≥ |y| and x ≥ |z| (ties may go to either face, so both are
+///    kept), and so on. Face F is possible for D where its signed major component M can reach
+///    max(min|other₁|, min|other₂|); there ma ∈ [max(M.lo, min|o₁|, min|o₂|), M.hi]. If that lower
+///    end is ≤ 0, D holds the origin, where no face is defined: the lane is indeterminate.
+///    On F, sc / ma ∈ (interval quotient of sc's range by ma's) ∩ [−1, 1] (the face's rule makes
+///    |sc| ≤ ma), likewise tc, so s = ½(sc/ma + 1) and t lie in a rectangle, widened by the
+///    device's projection error `st`. The rectangle holds every (s, t) the box can reach on F
+///    (it is a superset, as the product of the two ranges). For Envelope, subnormal components
+///    may be flushed to zero first (WGSL lets f32 devices flush), so the box is widened to 0.
+/// 2. One level. In texel coordinates x = s w − ½, y = t w − ½ the seamless bilinear lookup is
+///    piecewise bilinear: on each cell [i, i+1] × [j, j+1] (i, j ∈ −1..w−1, texels beyond a face's
+///    edge taken across it, corners the mean of three, as `Level::texel`) it is
+///    a(1−fx)(1−fy) + b fx(1−fy) + c(1−fx)fy + e fx fy, and continuous across cells. A bilinear
+///    function is linear along every axis-parallel line, so its extremes over a rectangle lie at
+///    the rectangle's corners: over rectangle ∩ cell, the min and max of the four corner values
+///    are exact, and the range over the rectangle is the hull over the cells it meets. Vulkan:
+///    "sub-texel values calculated during image sampling will snap to" 2^b divisions per texel,
+///    b = subTexelPrecisionBits: a device filters at a point of the 2⁻ᵇ grid, by whichever rule
+///    it rounds, so the rectangle [x₀, x₁] first grows to [⌊2ᵇ x₀⌋, ⌈2ᵇ x₁⌉] / 2ᵇ (which holds the
+///    exact point and every snapped one; integers are on the grid, so no cell is crossed).
+///    When it meets more than `MAX_CELLS` cells (a wide box), the range of all texels it reaches
+///    bounds it instead: every value is a convex combination of those texels.
+/// 3. Levels. With Λ clamped to the chain [0, levels − 1], a lod in [k, k+1] reads
+///    g = (1 − f) A + f B, f = λ − k, A level k's and B level k+1's bilinear value at the same
+///    direction. Over the box, A ∈ [A.lo, A.hi] and B ∈ [B.lo, B.hi] (step 2), and f ∈ [f₀, f₁]
+///    grown to [⌊2ᵐ f₀⌋, ⌈2ᵐ f₁⌉] / 2ᵐ, m = mipmapPrecisionBits (Vulkan: the lod "gets snapped
+///    to" 2ᵐ divisions when weighting the levels; an integral lod reads its level alone, an
+///    explicit lod being the f32 the shader passed). g is linear in each of A, B and f separately, so over that product box its
+///    extremes lie among the eight corners; the product box contains the true (A(d), B(d), f),
+///    so the corners' hull contains every value. Λ spanning several levels: the hull over each
+///    [k, k+1] it meets.
+/// 4. The device's arithmetic of the blend (a few f32 roundings, `arithmetic` times the largest
+///    texel read), and outward rounding to the scalar (f32 for Envelope).
+///
+/// For Interval the device terms are zero: it is the exact filter of the WGSL's mathematics.
+fn sample_cube<R: Real>(
+    cube: &Cubemap,
+    d: &[Vec<R>],
+    lod: &[R],
+    precision: (u32, u32),
+) -> Vec<Vec<R>> {
+    let n = lod.len();
+    let model = fetch_model::<R>(precision);
+    let mut out: Vec<Vec<R>> = (0..4).map(|_| Vec::with_capacity(n)).collect();
+    for i in 0..n {
+        let rgb: Option<[R; 3]> = match model {
+            FetchModel::Point => {
+                let p = [d[0][i].lo(), d[1][i].lo(), d[2][i].lo()];
+                let nonzero = p.iter().any(|&x| x != 0.0) && p.iter().all(|x| x.is_finite());
+                nonzero.then(|| cube.sample_level(p, lod[i].lo()).map(R::c))
+            }
+            FetchModel::Boxed { .. } => {
+                let b = [0, 1, 2].map(|c| (d[c][i].lo(), d[c][i].hi()));
+                sample_box(cube, b, (lod[i].lo(), lod[i].hi()), model)
+                    .map(|r| r.map(|(lo, hi)| R::c(lo).hull(R::c(hi))))
+            }
+        };
+        let rgb = rgb.unwrap_or([R::nan(); 3]);
+        for c in 0..3 {
+            out[c].push(rgb[c]);
+        }
+        out[3].push(R::one());
+    }
+    out
+}
+
+/// A direction's component and its sign.
+type Signed = (usize, f64);
+
+/// (signed major component, sc, tc) of each face: Vulkan's table (`cubemap::face_coordinates`).
+const FACES: [(Signed, Signed, Signed); 6] = [
+    ((0, 1.0), (2, -1.0), (1, -1.0)),
+    ((0, -1.0), (2, 1.0), (1, -1.0)),
+    ((1, 1.0), (0, 1.0), (2, 1.0)),
+    ((1, -1.0), (0, 1.0), (2, -1.0)),
+    ((2, 1.0), (0, 1.0), (1, -1.0)),
+    ((2, -1.0), (0, -1.0), (1, -1.0)),
+];
+
+type Range = (f64, f64);
+
+fn signed(r: Range, sign: f64) -> Range {
+    if sign > 0.0 {
+        r
+    } else {
+        (-r.1, -r.0)
+    }
+}
+
+fn min_abs(r: Range) -> f64 {
+    if r.0 <= 0.0 && r.1 >= 0.0 {
+        0.0
+    } else {
+        r.0.abs().min(r.1.abs())
+    }
+}
+
+/// The (s, t) rectangle of each face the direction box can select (step 1 of `sample_cube`);
+/// `None` when the box holds the origin.
+fn face_rectangles(b: [Range; 3], st: f64) -> Option<Vec<(usize, Range, Range)>> {
+    let mut out = Vec::new();
+    for (face, &((m, ms), (sc, ss), (tc, ts))) in FACES.iter().enumerate() {
+        let major = signed(b[m], ms);
+        let others = [b[(m + 1) % 3], b[(m + 2) % 3]].map(min_abs);
+        let floor = others[0].max(others[1]);
+        if major.1 <= 0.0 || major.1 < floor {
+            continue;
+        }
+        let ma = (major.0.max(floor), major.1);
+        if ma.0 <= 0.0 {
+            return None;
+        }
+        let quotient = |r: Range| -> Range {
+            let q = [r.0 / ma.0, r.0 / ma.1, r.1 / ma.0, r.1 / ma.1];
+            let lo = q.iter().cloned().fold(f64::INFINITY, f64::min).max(-1.0);
+            let hi = q.iter().cloned().fold(f64::NEG_INFINITY, f64::max).min(1.0);
+            (0.5 * (lo + 1.0) - st, 0.5 * (hi + 1.0) + st)
+        };
+        out.push((
+            face,
+            quotient(signed(b[sc], ss)),
+            quotient(signed(b[tc], ts)),
+        ));
+    }
+    (!out.is_empty()).then_some(out)
+}
+
+/// The range of one level's bilinear lookup over a rectangle of texel coordinates on one face
+/// (step 2 of `sample_cube`), and the largest magnitude of the texels read.
+fn level_range(level: &Level, face: usize, x: Range, y: Range) -> ([Range; 3], f64) {
+    let w = level.width as i64;
+    let cell = |v: f64| (v.floor() as i64).clamp(-1, w - 1);
+    let (i0, i1, j0, j1) = (cell(x.0), cell(x.1), cell(y.0), cell(y.1));
+    let mut r = [(f64::INFINITY, f64::NEG_INFINITY); 3];
+    let mut mag = 0f64;
+    let take = |r: &mut [Range; 3], c: usize, v: f64| {
+        r[c] = (r[c].0.min(v), r[c].1.max(v));
+    };
+    if (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_CELLS {
+        for j in j0..=j1 + 1 {
+            for i in i0..=i1 + 1 {
+                let t = level.texel(face, i, j);
+                for c in 0..3 {
+                    mag = mag.max(t[c].abs());
+                    take(&mut r, c, t[c]);
+                }
+            }
+        }
+        return (r, mag);
+    }
+    for j in j0..=j1 {
+        for i in i0..=i1 {
+            let [a, b, c, e] = [
+                level.texel(face, i, j),
+                level.texel(face, i + 1, j),
+                level.texel(face, i, j + 1),
+                level.texel(face, i + 1, j + 1),
+            ];
+            let fx = [x.0, x.1].map(|v| (v - i as f64).clamp(0.0, 1.0));
+            let fy = [y.0, y.1].map(|v| (v - j as f64).clamp(0.0, 1.0));
+            for k in 0..3 {
+                mag = mag.max(a[k].abs().max(b[k].abs()).max(c[k].abs()).max(e[k].abs()));
+                for &u in &fx {
+                    for &v in &fy {
+                        let val = (a[k] * (1.0 - u) + b[k] * u) * (1.0 - v)
+                            + (c[k] * (1.0 - u) + e[k] * u) * v;
+                        take(&mut r, k, val);
+                    }
+                }
+            }
+        }
+    }
+    (r, mag)
+}
+
+/// The range grown to the grid of `divisions` per unit that a device snaps it to (none for 0).
+fn snap(r: Range, divisions: f64) -> Range {
+    if divisions == 0.0 {
+        r
+    } else {
+        (
+            (r.0 * divisions).floor() / divisions,
+            (r.1 * divisions).ceil() / divisions,
+        )
+    }
+}
+
+/// The enclosure of `sample_cube` for one lane's box; `None` where it is indeterminate.
+fn sample_box(cube: &Cubemap, b: [Range; 3], lod: Range, model: FetchModel) -> Option<[Range; 3]> {
+    let FetchModel::Boxed {
+        st,
+        sub_texel,
+        mip,
+        arithmetic,
+        ftz,
+    } = model
+    else {
+        unreachable!()
+    };
+    if b.iter().any(|r| !(r.0.is_finite() && r.1.is_finite())) {
+        return None;
+    }
+    let tiny = f32::MIN_POSITIVE as f64;
+    let b = if ftz {
+        b.map(|(lo, hi)| {
+            (
+                if lo.abs() < tiny { lo.min(0.0) } else { lo },
+                if hi.abs() < tiny { hi.max(0.0) } else { hi },
+            )
+        })
+    } else {
+        b
+    };
+    let faces = face_rectangles(b, st)?;
+    // Step 2 per level, cached: the hull over the faces the box can select.
+    let mut ranges: Vec<Option<([Range; 3], f64)>> = vec![None; cube.levels.len()];
+    let mut level = |k: usize| -> ([Range; 3], f64) {
+        if let Some(r) = ranges[k] {
+            return r;
+        }
+        let l = &cube.levels[k];
+        let w = l.width as f64;
+        let mut acc = ([(f64::INFINITY, f64::NEG_INFINITY); 3], 0f64);
+        for &(face, s, t) in &faces {
+            let x = snap((s.0 * w - 0.5, s.1 * w - 0.5), sub_texel);
+            let y = snap((t.0 * w - 0.5, t.1 * w - 0.5), sub_texel);
+            let (r, mag) = level_range(l, face, x, y);
+            for c in 0..3 {
+                acc.0[c] = (acc.0[c].0.min(r[c].0), acc.0[c].1.max(r[c].1));
+            }
+            acc.1 = acc.1.max(mag);
+        }
+        ranges[k] = Some(acc);
+        acc
+    };
+    // Step 3: the lod's segments between levels.
+    let top = (cube.levels.len() - 1) as f64;
+    let (l0, l1) = if lod.0.is_nan() || lod.1.is_nan() {
+        (0.0, top)
+    } else {
+        (lod.0.clamp(0.0, top), lod.1.clamp(0.0, top))
+    };
+    let mut out = [(f64::INFINITY, f64::NEG_INFINITY); 3];
+    let mut mag = 0f64;
+    if top == 0.0 {
+        let (r, m) = level(0);
+        out = r;
+        mag = m;
+    } else {
+        let last = top as usize - 1;
+        let k0 = (l0.floor() as usize).min(last);
+        let k1 = ((l1.ceil() as usize).max(1) - 1).clamp(k0, last);
+        for k in k0..=k1 {
+            let (f0, f1) = snap(
+                (
+                    (l0 - k as f64).clamp(0.0, 1.0),
+                    (l1 - k as f64).clamp(0.0, 1.0),
+                ),
+                mip,
+            );
+            let (a, ma) = level(k);
+            let (bb, mb) = level(k + 1);
+            mag = mag.max(ma).max(mb);
+            for c in 0..3 {
+                for av in [a[c].0, a[c].1] {
+                    for bv in [bb[c].0, bb[c].1] {
+                        for f in [f0, f1] {
+                            let g = av * (1.0 - f) + bv * f;
+                            out[c] = (out[c].0.min(g), out[c].1.max(g));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    // Step 4.
+    let pad = arithmetic * mag;
+    Some(out.map(|(lo, hi)| (lo - pad, hi + pad)))
 }

@@ -6,6 +6,7 @@
 use crate::cases::{Geometry, Phys};
 use crate::shader::Ty;
 use cpu_ref::brdf::Fd_Lambert;
+use cpu_ref::cubemap::Cubemap;
 use cpu_ref::{Envelope, Interval, Real, Vec3};
 
 /// The twin in cpu_ref, instantiated for each scalar the verdicts need. Arguments and results
@@ -74,6 +75,18 @@ pub const UNIT_WHITE: fn(&Geometry) -> f64 = |_| 1.0;
 /// change the stored pixel by more than one f16 step; a wider one may.
 pub const HALF_FLOAT_BUDGET: f64 = 1.0 / 2048.0;
 
+/// What a kernel that samples a cube texture is checked on: one environment, bound to its
+/// texture on the GPU and in the interpreter, and its twin in f64 given that environment (the
+/// Twin's scalar instantiations take no texture; `check::cpu_side_with` widens its value into
+/// the reference interval).
+#[derive(Clone, Copy)]
+pub struct Sampled {
+    /// `environment::load(environment, face_width)`, with its whole mip chain.
+    pub environment: &'static str,
+    pub face_width: usize,
+    pub twin: fn(&Cubemap, &[f64]) -> Vec<f64>,
+}
+
 #[derive(Clone, Copy)]
 pub struct Kernel {
     pub name: &'static str,
@@ -94,6 +107,12 @@ pub struct Kernel {
     pub budget: f64,
     /// For an approximation: the exact kernel it stands for (what its accuracy costs).
     pub approximates: Option<&'static str>,
+    /// For a kernel that samples a cube texture: the environment it is checked on.
+    pub sampled: Option<Sampled>,
+    /// The result may be negative: a direction, a spherical-harmonic coefficient, or a
+    /// truncated expansion of a positive function (which may ring below 0). Every other result
+    /// is a radiometric quantity or a weight, never negative.
+    pub signed: bool,
     /// Envelope widths count relative to the result's length, not each component's size: for a
     /// direction, since a fetch or a dot product sees the angle it turns by, not a small
     /// component's own digits; for parts of one albedo, since what is used is their sum.
@@ -115,6 +134,8 @@ impl Kernel {
         domain: EVERYWHERE,
         budget: HALF_FLOAT_BUDGET,
         approximates: None,
+        sampled: None,
+        signed: false,
         relative_to_length: false,
     };
 
@@ -131,6 +152,15 @@ impl Kernel {
             self.result.wgsl()
         )
     }
+    /// The environment a sampling kernel is checked on.
+    pub fn environment(&self) -> Result<Option<Cubemap>, String> {
+        match self.sampled {
+            Some(s) => Ok(Some(
+                crate::environment::load(s.environment, s.face_width)?.cube,
+            )),
+            None => Ok(None),
+        }
+    }
     pub fn in_stride(&self) -> usize {
         self.params.iter().map(|p| p.1.width()).sum()
     }
@@ -146,6 +176,8 @@ impl Kernel {
                         out.push(format!("{n}.{c}"));
                     }
                 }
+                // a texture and its sampler are bound, not read from the input
+                Ty::TextureCube | Ty::Sampler => {}
                 _ => out.push(n.to_string()),
             }
         }

@@ -2,7 +2,7 @@
 #![allow(non_snake_case)]
 
 use super::light_domains::U;
-use super::{cat, v3, Domain, Kernel, F, V};
+use super::{cat, v3, Domain, Kernel, Sampled, F, V};
 use crate::cases::Geometry;
 use cpu_ref::ibl::*;
 use cpu_ref::ibl_bake::*;
@@ -61,6 +61,33 @@ const DFG_STABLE: Domain = Domain {
     describe: "max(⟨n·v⟩, α) ≥ 280u·2¹¹ ≈ 0.034: not for grazing views of mirror-like surfaces, where ⟨n·l⟩ ≈ ⟨n·v⟩ is a difference of nearly equal terms",
 };
 
+/// Where a filtered fetch is held to f16 precision: nowhere. A conforming device may blend mip
+/// levels with mipmapPrecisionBits and bilinear weights with subTexelPrecisionBits (lavapipe
+/// reports 4 and 8; Vulkan requires 4 and 4), so the envelope of one fetch is a fraction 2⁻⁴ of
+/// the difference between levels, and a bake's is a few per cent (median 3.5% on the
+/// courtyard). Conformance and correctness are judged everywhere; `bake::check_prefilter` and
+/// `check_sh9` check the bakes against the tighter bound of the precision a device reports.
+const FILTERED: Domain = Domain {
+    contains: |_, _| false,
+    describe: "nowhere: Vulkan lets a device blend mip levels and bilinear weights with 4 bits, so a filtered fetch is not held to f16 precision (conformance and correctness are judged everywhere)",
+};
+
+/// The environment the sampling kernels are checked on: the courtyard at 16 px, its whole mip
+/// chain (small, so that the interpreter's loops stay short; every face, seam and level is
+/// reached).
+const COURTYARD_16: (&str, usize) = ("courtyard", 16);
+
+/// A value in 0..k hashed from the case's geometry (fixed per case, varied across cases).
+fn pick(g: &Geometry, k: u32) -> f32 {
+    ((g.v[0].to_bits() ^ g.l[1].to_bits().rotate_left(11)) >> 7).wrapping_mul(0x9E37_79B9) as f32
+        % k as f32
+}
+
+const SAMPLED_PARAMS: [(&str, crate::shader::Ty); 2] = [
+    ("environment", crate::shader::Ty::TextureCube),
+    ("environment_sampler", crate::shader::Ty::Sampler),
+];
+
 /// Every kernel of ibl.wgsl and ibl_bake.wgsl.
 pub fn ibl_kernels() -> Vec<Kernel> {
     vec![
@@ -72,6 +99,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             args: |g| cat(&[&g.n, &mirror(g), &[g.a]]),
             twin: twin!(|a| specular_dominant_direction(v3(a, 0), v3(a, 3), a[6])),
             relative_to_length: true,
+            signed: true,
             ..Kernel::DEFAULTS
         },
         Kernel {
@@ -123,6 +151,67 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 v3(a, 24),
                 v3(a, 27)
             )),
+            signed: true,
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "prefiltered_radiance",
+            files: IBL_BAKE,
+            params: &[
+                SAMPLED_PARAMS[0],
+                SAMPLED_PARAMS[1],
+                ("n", V),
+                ("perceptual_roughness", F),
+                ("sample_count", F),
+            ],
+            result: V,
+            // The lobe's axis sweeps the case's light directions.
+            args: |g| cat(&[&g.l, &[g.r, DFG_CHECK_SAMPLES]]),
+            sampled: Some(Sampled {
+                environment: COURTYARD_16.0,
+                face_width: COURTYARD_16.1,
+                twin: |cube, a| prefiltered_radiance(cube, [a[0], a[1], a[2]], a[3], a[4]).to_vec(),
+            }),
+            // log2 of the lod has no bound at r = 0 (there LD is the environment itself)
+            defined: Domain {
+                contains: |_, g| g.r > 0.0,
+                describe: "r > 0",
+            },
+            domain: FILTERED,
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "sh9_projection",
+            files: IBL_BAKE,
+            params: &[
+                SAMPLED_PARAMS[0],
+                SAMPLED_PARAMS[1],
+                ("face", F),
+                ("coefficient", F),
+            ],
+            result: V,
+            args: |g| {
+                vec![
+                    pick(g, 6),
+                    pick(
+                        &Geometry {
+                            v: g.l,
+                            l: g.v,
+                            ..*g
+                        },
+                        9,
+                    ),
+                ]
+            },
+            // Its loop runs over every texel of a face: checked at 4 px (the same code at any
+            // width; `bake::check_sh9` checks the bake at its own).
+            sampled: Some(Sampled {
+                environment: COURTYARD_16.0,
+                face_width: 4,
+                twin: |cube, a| sh9_projection(cube, a[0] as usize, a[1] as usize).to_vec(),
+            }),
+            domain: FILTERED,
+            signed: true,
             ..Kernel::DEFAULTS
         },
         Kernel {
