@@ -14,6 +14,7 @@ use cpu_ref::ibl::irradiance_sh9;
 use cpu_ref::ibl_bake::{prefiltered_radiance, prefiltered_radiance_error_bound, project_sh9};
 use cpu_ref::truth::albedo::{burley_albedo, specular_albedo};
 use cpu_ref::truth::environment::{specular_radiance, EnvironmentSampler};
+use cpu_ref::truth::sampling::{sample_sphere, Rng};
 use cpu_ref::{Envelope, Real, Vec3};
 use harness::bake::{cached, level_roughness, prefilter_gpu, DfgAxis, DfgTable, Hash};
 use harness::environment::load;
@@ -47,22 +48,9 @@ fn mutated(file: &str, edits: &[(&str, &str)]) -> Program {
     Program::compile(source).unwrap_or_else(|e| panic!("the mutant compiles: {}", e.message))
 }
 
-/// SplitMix64: a fixed-seed stream of uniforms.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn direction(&mut self) -> [f64; 3] {
-        let z = 2.0 * self.uniform() - 1.0;
-        let phi = 2.0 * PI * self.uniform();
-        let s = (1.0 - z * z).sqrt();
-        [s * phi.cos(), s * phi.sin(), z]
-    }
+/// A direction uniform on the sphere.
+fn random_direction(rng: &mut Rng) -> [f64; 3] {
+    sample_sphere(rng.uniform(), rng.uniform()).0.to_array()
 }
 
 /// Texel-centre directions of a level, in `prefilter`'s order (face, row, column), rounded to
@@ -559,10 +547,10 @@ fn sh9_of_a_constant_environment_gives_pi_l() {
     let cube = Cubemap::from_function(w, 2, |_| [l; 3]);
     let c = project_sh9(&cube);
     let bound = 16.0 * (6 * w * w) as f64 * f64::EPSILON * PI * l;
-    let mut rng = Rng(11);
+    let mut rng = Rng::new(11);
     let mut worst = 0.0f64;
     for _ in 0..50 {
-        let n = rng.direction();
+        let n = random_direction(&mut rng);
         let e = irradiance(&c, n);
         for ec in e {
             worst = worst.max((ec - PI * l).abs() / bound);
@@ -597,8 +585,8 @@ fn band_limited_irradiance(n: [f64; 3]) -> f64 {
 /// The closed form itself is checked first against a direct quadrature of ∫ L ⟨n·l⟩⁺ dl.
 #[test]
 fn sh9_irradiance_of_a_band_limited_environment_is_exact() {
-    let mut rng = Rng(5);
-    let normals: Vec<[f64; 3]> = (0..20).map(|_| rng.direction()).collect();
+    let mut rng = Rng::new(5);
+    let normals: Vec<[f64; 3]> = (0..20).map(|_| random_direction(&mut rng)).collect();
     // The hand-derived closed form against Gauss–Legendre over the hemisphere around n (a
     // polynomial integrand: the rule is exact up to rounding at this order).
     for &n in normals.iter().take(4) {
@@ -766,7 +754,7 @@ fn a_vertical_cross_round_trips() {
     // the texel's value is the painted function at its centre (f32-rounded), d within √2/f
     // of that centre
     let tol = 0.5 * texel_diameter(f) + 4.0 * 3.0 * U;
-    assert_painted(&env.cube.levels[0], tol, Rng(3));
+    assert_painted(&env.cube.levels[0], tol, Rng::new(3));
 }
 
 /// An equirectangular map painted through `equirect_direction` round-trips the same way. A
@@ -790,7 +778,7 @@ fn an_equirectangular_map_round_trips() {
     let env = load(path.to_str().unwrap(), w).unwrap();
     let cell = ((2.0 * PI / width as f64).powi(2) + (PI / height as f64).powi(2)).sqrt();
     let tol = texel_diameter(w) + cell + 4.0 * 3.0 * U;
-    assert_painted(&env.cube.levels[0], tol, Rng(4));
+    assert_painted(&env.cube.levels[0], tol, Rng::new(4));
 }
 
 /// The cube's texels under random directions on every face are the painted function there,

@@ -8,6 +8,7 @@ mod common;
 
 use cpu_ref::cubemap::{face_direction, normalize, Cubemap};
 use cpu_ref::ibl_bake::{prefiltered_radiance, prefiltered_radiance_error_bound};
+use cpu_ref::truth::sampling::Rng;
 use cpu_ref::{Envelope, Interval};
 use harness::bake::level_roughness;
 use harness::check::{compile_wrapper, interpret, interpret_with};
@@ -334,18 +335,6 @@ fn a_direction_box_holding_the_origin_is_indeterminate() {
     assert!(point.iter().all(|x| x.is_nan()));
 }
 
-/// SplitMix64: a fixed-seed stream of uniforms.
-struct Rng(u64);
-impl Rng {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
 #[test]
 fn box_enclosure_holds_every_lookup_inside_the_box() {
     // The enclosure's own claim, independent of any device: for a box of directions and an
@@ -358,7 +347,7 @@ fn box_enclosure_holds_every_lookup_inside_the_box() {
     let p = program(FETCH);
     let h = p.function("fetch").unwrap();
     let res = Resources::cube(&cube, (8, 4));
-    let mut rng = Rng(7);
+    let mut rng = Rng::new(7);
     let top = (cube.levels.len() - 1) as f64;
     let mut boxes = Vec::new();
     for k in 0..600 {
