@@ -17,9 +17,10 @@ pub struct BakeArgs {
     /// Face width of the cubemap, a power of two.
     #[arg(long, default_value_t = 128)]
     pub size: usize,
-    /// Prefiltered levels (level 0 is the environment; the last is r = 1).
-    #[arg(long, default_value_t = 6)]
-    pub levels: usize,
+    /// Prefiltered levels (level 0 is the environment; the last is r = 1) [default: 6, or the
+    /// whole mip chain of a smaller cube].
+    #[arg(long)]
+    pub levels: Option<usize>,
     /// Hammersley samples per prefiltered texel.
     #[arg(long, default_value_t = 1024)]
     pub samples: u32,
@@ -42,11 +43,11 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
             a.size
         )));
     }
-    if a.levels == 0 || a.levels > a.size.trailing_zeros() as usize + 1 {
+    let chain = a.size.trailing_zeros() as usize + 1;
+    let levels = a.levels.unwrap_or(chain.min(6));
+    if levels == 0 || levels > chain {
         return Err(Failure::usage(format!(
-            "--levels {}: must be between 1 and {} for faces of {} px",
-            a.levels,
-            a.size.trailing_zeros() + 1,
+            "--levels {levels}: must be between 1 and {chain} for faces of {} px",
             a.size
         )));
     }
@@ -57,7 +58,7 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
     let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
     let settings = IblSettings {
         face_width: a.size,
-        levels: a.levels,
+        levels,
         ld_samples: a.samples,
         ..Default::default()
     };

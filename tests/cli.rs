@@ -245,6 +245,22 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
         err.contains("junk.hdr") && err.contains("unknown format"),
         "{err}"
     );
+    // the default levels fit a small cube: its whole chain, 8 → 1 px
+    let small = dir.join("small").to_string_lossy().to_string();
+    let (code, err) = run(&[
+        "bake",
+        "sunset",
+        "--size",
+        "8",
+        "--samples",
+        "16",
+        "--dfg-size",
+        "8",
+        "--out",
+        &small,
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("4 prefiltered levels of 8 px"), "{err}");
     let (code, err) = run(&["bake", "sunset", "--size", "24", "--out", &d]);
     assert_eq!(code, 2);
     assert!(err.contains("--size 24"), "{err}");
