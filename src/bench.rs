@@ -1,6 +1,6 @@
 //! `pbrcheck bench`: what checking costs, measured side by side in one run.
 
-use crate::{open_gpu, Failure, GpuArgs};
+use crate::{open_gpu, with_spinner, Failure, GpuArgs};
 use cpu_ref::{Envelope, Interval, Real};
 use harness::cases;
 use harness::check::{arguments, cpu_side, interpret, prepare, run_batch, CPU_CHUNK};
@@ -178,13 +178,10 @@ fn ibl(
         peer: true,
         ..Default::default()
     };
-    let bar = indicatif::ProgressBar::new_spinner();
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let cost = harness::ibl_cost::ibl_cost(&gpu, &program, &settings, &|what| {
-        bar.set_message(format!("measuring {what}"))
+    let cost = with_spinner("measuring ", |progress| {
+        harness::ibl_cost::ibl_cost(&gpu, &program, &settings, progress)
     })
     .map_err(Failure::usage)?;
-    bar.finish_and_clear();
     emit(
         "ibl",
         &cost,
@@ -211,13 +208,10 @@ fn lights(
     }
     let gpu = open_gpu(ga)?;
     let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
-    let bar = indicatif::ProgressBar::new_spinner();
-    bar.enable_steady_tick(std::time::Duration::from_millis(200));
-    let cost = harness::approximation::lights_cost(&gpu, &program, cases, samples, heat, &|what| {
-        bar.set_message(format!("measuring {what}"))
+    let cost = with_spinner("measuring ", |progress| {
+        harness::approximation::lights_cost(&gpu, &program, cases, samples, heat, progress)
     })
     .map_err(Failure::usage)?;
-    bar.finish_and_clear();
     emit(
         "lights",
         &cost,

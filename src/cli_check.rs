@@ -1,6 +1,6 @@
 //! `pbrcheck check`.
 
-use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs, EXIT_FAIL};
+use crate::{load_program, open_gpu, with_spinner, Failure, GpuArgs, ShaderArgs, EXIT_FAIL};
 use harness::cases;
 use harness::check::{approximation_cost, prepare, run_batch};
 use harness::kernel::{find, registry, Kernel};
@@ -154,13 +154,10 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
             .iter()
             .all(|m| program.function(m.kernel).is_some());
         let lights = if has_lights && !a.no_lights_cost {
-            let bar = ProgressBar::new_spinner();
-            bar.enable_steady_tick(std::time::Duration::from_millis(200));
-            let c = harness::approximation::lights_cost(&gpu, &program, 200, 4096, (12, 8), &|w| {
-                bar.set_message(format!("what accuracy costs: {w}"))
+            let c = with_spinner("what accuracy costs: ", |progress| {
+                harness::approximation::lights_cost(&gpu, &program, 200, 4096, (12, 8), progress)
             })
             .map_err(Failure::usage)?;
-            bar.finish_and_clear();
             Some(c)
         } else {
             None
@@ -168,8 +165,6 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
         // What image based lighting costs (smaller than `pbrcheck bench ibl`: 32 px faces,
         // 1024-sample truth, 8 × 6 cells of one case each, 50 LD probes, 500 DFG points).
         let ibl = if !a.no_ibl_cost && program.function("prefiltered_radiance").is_some() {
-            let bar = ProgressBar::new_spinner();
-            bar.enable_steady_tick(std::time::Duration::from_millis(200));
             let settings = harness::ibl_cost::IblSettings {
                 face_width: 32,
                 levels: 5,
@@ -180,11 +175,10 @@ pub fn run(a: CheckArgs) -> Result<u8, Failure> {
                 dfg_points: 500,
                 ..Default::default()
             };
-            let c = harness::ibl_cost::ibl_cost(&gpu, &program, &settings, &|w| {
-                bar.set_message(format!("what accuracy costs: {w}"))
+            let c = with_spinner("what accuracy costs: ", |progress| {
+                harness::ibl_cost::ibl_cost(&gpu, &program, &settings, progress)
             })
             .map_err(Failure::usage)?;
-            bar.finish_and_clear();
             Some(c)
         } else {
             None

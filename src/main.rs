@@ -180,6 +180,16 @@ impl Failure {
     }
 }
 
+/// Run `work` with a spinner that shows what it reports, each message after `prefix`; the
+/// spinner is cleared when it returns.
+pub fn with_spinner<T>(prefix: &str, work: impl FnOnce(&dyn Fn(&str)) -> T) -> T {
+    let bar = indicatif::ProgressBar::new_spinner();
+    bar.enable_steady_tick(std::time::Duration::from_millis(200));
+    let out = work(&|what| bar.set_message(format!("{prefix}{what}")));
+    bar.finish_and_clear();
+    out
+}
+
 pub fn open_gpu(a: &GpuArgs) -> Result<harness::gpu::Gpu, Failure> {
     harness::gpu::Gpu::open(a.adapter.as_deref()).map_err(|e| Failure {
         code: EXIT_NO_GPU,

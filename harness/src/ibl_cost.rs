@@ -67,7 +67,6 @@ impl Default for IblSettings {
 pub struct Baked {
     pub name: String,
     pub cube: Cubemap,
-    pub sampler: EnvironmentSampler,
     pub ld: Cubemap,
     pub sh: [[f64; 3]; 9],
     /// What loading the environment clamped (negative texels, ...).
@@ -123,7 +122,7 @@ pub fn split_sum_diffuse(
     e.map(|x| x / std::f64::consts::PI * albedo)
 }
 
-/// Bake an environment's prefiltered mips (cached) and its SH on the GPU, and build its sampler.
+/// Bake an environment's prefiltered mips (cached) and its SH on the GPU.
 pub fn bake(
     gpu: &Gpu,
     program: &Program,
@@ -143,12 +142,10 @@ pub fn bake(
     .map_err(|e: PrepareError| e.0)?;
     let ld = unflatten(&flat, s.face_width, s.levels);
     let (sh, _) = project_sh9_gpu(gpu, program, &env.cube).map_err(|e| e.0)?;
-    let sampler = EnvironmentSampler::new(&env.cube);
     Ok((
         Baked {
             name: env.name,
             cube: env.cube,
-            sampler,
             ld,
             sh,
             warnings: env.warnings,
@@ -280,7 +277,8 @@ fn summarize(environment: &str, method: &str, rows: &[(f64, f64, f64)]) -> Split
     let mut errs: Vec<f64> = rows.iter().map(|r| r.0).collect();
     let mut ses: Vec<f64> = rows.iter().map(|r| r.1).collect();
     let rough: Vec<f64> = rows.iter().filter(|r| r.2 >= 0.8).map(|r| r.0).collect();
-    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len().max(1) as f64;
+    // NaN for no cases (a grid without r ≥ 0.8 cells), not a mean of 0
+    let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     SplitSumError {
         environment: environment.into(),
         method: method.into(),
@@ -358,6 +356,7 @@ pub fn ibl_cost(
         let (b, hit) = bake(gpu, program, name, s)?;
         bakes.push((name.to_string(), hit));
         progress(&format!("ground truth for {name}"));
+        let sampler = EnvironmentSampler::new(&b.cube);
         // (mirror error, dominant error, truth SE, Lambert error, Burley error, diffuse SE) per case
         let rows: Vec<Option<[f64; 6]>> = cs
             .par_iter()
@@ -365,7 +364,7 @@ pub fn ibl_cost(
             .map(|(k, c)| {
                 let t = specular_radiance(
                     &b.cube,
-                    &b.sampler,
+                    &sampler,
                     c.n,
                     c.v,
                     [1.0; 3],
@@ -386,7 +385,7 @@ pub fn ibl_cost(
                 ));
                 let tl = diffuse_radiance(
                     &b.cube,
-                    &b.sampler,
+                    &sampler,
                     c.n,
                     c.v,
                     c.r,
@@ -396,7 +395,7 @@ pub fn ibl_cost(
                 );
                 let tb = diffuse_radiance(
                     &b.cube,
-                    &b.sampler,
+                    &sampler,
                     c.n,
                     c.v,
                     c.r,
