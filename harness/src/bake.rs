@@ -181,19 +181,19 @@ pub fn prefilter_gpu(
 ) -> Result<Cubemap, PrepareError> {
     let k = compile(gpu, program, "prefiltered_radiance")?;
     let texture = gpu.upload_cube(environment).map_err(PrepareError)?;
-    prefilter(environment, levels, |width, r| {
+    Ok(prefilter(environment, levels, |width, r| {
         let args: Vec<f32> = level_directions(width)
             .iter()
             .flat_map(|d| [d[0], d[1], d[2], r, samples as f64].map(|x| x as f32))
             .collect();
         let out = gpu.run_with(&k, &args, 6 * width * width, Some(&texture));
         out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
-    })
+    }))
 }
 
 /// The same mips from the f64 twin, on the CPU's cores.
 pub fn prefilter_cpu(environment: &Cubemap, levels: usize, samples: u32) -> Cubemap {
-    let out: Result<Cubemap, PrepareError> = prefilter(environment, levels, |width, r| {
+    prefilter(environment, levels, |width, r| {
         level_directions(width)
             .par_iter()
             .map(|d| {
@@ -202,22 +202,21 @@ pub fn prefilter_cpu(environment: &Cubemap, levels: usize, samples: u32) -> Cube
                     .map(|x| x as f32)
             })
             .collect()
-    });
-    out.expect("the CPU bake does not fail")
+    })
 }
 
 fn prefilter(
     environment: &Cubemap,
     levels: usize,
     mut level: impl FnMut(usize, f64) -> Vec<[f32; 3]>,
-) -> Result<Cubemap, PrepareError> {
+) -> Cubemap {
     let levels = levels.clamp(1, environment.levels.len());
     let mut out = vec![environment.levels[0].clone()];
     for m in 1..levels {
         let width = environment.levels[m].width;
         out.push(level_from(width, &level(width, level_roughness(m, levels))));
     }
-    Ok(Cubemap { levels: out })
+    Cubemap { levels: out }
 }
 
 /// Where bakes are kept: $PBRCHECK_CACHE, else ~/.cache/pbrcheck, else the system's temp dir.
