@@ -40,3 +40,48 @@ fn irradiance_sh9(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3:
         + 0.2477079561 * (3.0 * n.z * n.z - 1.0) * c6 + 0.4290427654 * (n.x * n.x - n.y * n.y) * c8;
     return band0 + band1 + band2;
 }
+
+// The DFG table's (DFG1, DFG2, Burley albedo) at (<n.v>, r): ibl_bake's table holds them at texel
+// centres (i + 1/2) / size, linear in both <n.v> and r (pbrcheck bench ibl measures why r, not
+// alpha). The coordinates are clamped to the outer centres, so the fetch never blends in the
+// opposite edge whatever address mode the sampler has, and a normal that faces away from v
+// (<n.v> < 0, as a normal map can give) reads the grazing view.
+fn dfg_lookup(dfg: texture_2d<f32>, dfg_sampler: sampler, NoV: f32, perceptual_roughness: f32) -> vec3<f32> {
+    let edge = 0.5 / vec2<f32>(textureDimensions(dfg));
+    let uv = clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge);
+    return textureSampleLevel(dfg, dfg_sampler, uv, 0.0).rgb;
+}
+
+// The split sum's specular radiance toward v (Karis 2013, eq. 8; Frostbite listing 24):
+// prefiltered radiance fetched in the dominant direction at the lod of roughness r, times
+// f0 DFG1 + f90 DFG2. <n.v> is clamped at 0, as the table is.
+fn ibl_specular_radiance(n: vec3<f32>, v: vec3<f32>, f0: vec3<f32>, f90: f32, perceptual_roughness: f32, prefiltered: texture_cube<f32>, dfg: texture_2d<f32>, ibl_sampler: sampler) -> vec3<f32> {
+    let NoV = max(dot(n, v), 0.0);
+    let mirror = 2.0 * NoV * n - v;
+    let a = perceptual_roughness * perceptual_roughness;
+    let d = specular_dominant_direction(n, mirror, a);
+    let lod = prefiltered_lod(perceptual_roughness, f32(textureNumLevels(prefiltered)));
+    let ld = textureSampleLevel(prefiltered, ibl_sampler, d, lod).rgb;
+    let e = dfg_lookup(dfg, ibl_sampler, NoV, perceptual_roughness);
+    return ibl_specular(ld, e.x, e.y, f0, f90);
+}
+
+// The same, fetched in the mirror direction: the variant without the dominant direction, whose
+// error at r >= 0.8 pbrcheck bench ibl measures against the Monte Carlo truth.
+fn ibl_specular_radiance_mirror(n: vec3<f32>, v: vec3<f32>, f0: vec3<f32>, f90: f32, perceptual_roughness: f32, prefiltered: texture_cube<f32>, dfg: texture_2d<f32>, ibl_sampler: sampler) -> vec3<f32> {
+    let NoV = max(dot(n, v), 0.0);
+    let mirror = 2.0 * NoV * n - v;
+    let lod = prefiltered_lod(perceptual_roughness, f32(textureNumLevels(prefiltered)));
+    let ld = textureSampleLevel(prefiltered, ibl_sampler, mirror, lod).rgb;
+    let e = dfg_lookup(dfg, ibl_sampler, NoV, perceptual_roughness);
+    return ibl_specular(ld, e.x, e.y, f0, f90);
+}
+
+// Burley's diffuse radiance toward v for albedo 1 (Frostbite section 4.9.3): the irradiance from
+// the environment's nine SH coefficients, over pi, times the table's third channel, the
+// renormalized Burley albedo at (<n.v>, r). Multiply by the diffuse colour.
+fn ibl_diffuse_radiance(n: vec3<f32>, v: vec3<f32>, perceptual_roughness: f32, dfg: texture_2d<f32>, dfg_sampler: sampler, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3: vec3<f32>, c4: vec3<f32>, c5: vec3<f32>, c6: vec3<f32>, c7: vec3<f32>, c8: vec3<f32>) -> vec3<f32> {
+    let e = irradiance_sh9(n, c0, c1, c2, c3, c4, c5, c6, c7, c8);
+    let albedo = dfg_lookup(dfg, dfg_sampler, max(dot(n, v), 0.0), perceptual_roughness).z;
+    return e * (albedo * INV_PI);
+}

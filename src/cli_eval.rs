@@ -3,7 +3,6 @@
 use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs};
 use cpu_ref::Envelope;
 use harness::check::{interpret_with, prepare, reflect, VULKAN_MINIMUM_FILTER_PRECISION};
-use harness::interp::Resources;
 use harness::kernel::{find, registry};
 use std::path::PathBuf;
 
@@ -141,10 +140,10 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             let r = reflect(&kernel, &program).map_err(|e| Failure::usage(e.0))?;
             // A sampling kernel's texture, filtered with Vulkan's minimum precision: no adapter
             // is asked, so the envelope allows any conforming one.
-            let cube = kernel.environment().map_err(Failure::usage)?;
-            let resources = cube
+            let textures = kernel.textures().map_err(Failure::usage)?;
+            let resources = textures
                 .as_ref()
-                .map(|c| Resources::cube(c, VULKAN_MINIMUM_FILTER_PRECISION));
+                .map(|t| t.resources(VULKAN_MINIMUM_FILTER_PRECISION));
             let res = resources.as_ref();
             let point =
                 interpret_with::<f32>(&program, &r, &flat, n, res).map_err(Failure::usage)?;
@@ -163,11 +162,13 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             }
         }
         Backend::Ref => {
-            let cube = kernel.environment().map_err(Failure::usage)?;
+            let textures = kernel.textures().map_err(Failure::usage)?;
+            // the twin reads the textures' values, not their filtering precision
+            let resources = textures.as_ref().map(|t| t.resources((0, 0)));
             for (i, c) in cells.iter_mut().enumerate() {
                 let a: Vec<f64> = rows[i].iter().map(|&x| x as f64).collect();
-                let value = match (kernel.sampled, &cube) {
-                    (Some(s), Some(cube)) => (s.twin)(cube, &a),
+                let value = match (kernel.sampled, &resources) {
+                    (Some(s), Some(r)) => (s.twin)(r, &a),
                     _ => (kernel.twin.f64)(&a),
                 };
                 c.extend(value.iter().map(|x| format!("{x:e}")));

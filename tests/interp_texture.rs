@@ -1,5 +1,5 @@
-//! The interpreter on cube textures: `textureSampleLevel` and `textureDimensions` of a
-//! `texture_cube<f32>` argument. In f64 the interpretation of `prefiltered_radiance` is its
+//! The interpreter on textures: `textureSampleLevel` and `textureDimensions` of a
+//! `texture_cube<f32>` or `texture_2d<f32>` argument. In f64 the interpretation of `prefiltered_radiance` is its
 //! cpu_ref twin to f64 rounding; with `Envelope` it contains what the GPU returned, for the whole
 //! bake function and for single fetches at face seams, cube corners and between levels; over boxes
 //! of directions and lods, the tight interval and the envelope contain every point lookup.
@@ -14,6 +14,7 @@ use harness::bake::level_roughness;
 use harness::check::{compile_wrapper, interpret, interpret_with};
 use harness::interp::Resources;
 use harness::shader::{Program, Source};
+use harness::texture::Bound;
 
 /// The bake's sample count and level count (as tests/ibl.rs bakes a small environment).
 const SAMPLES: u32 = 16;
@@ -107,7 +108,7 @@ fn f64_interpretation_of_prefiltered_radiance_is_its_twin() {
     assert!(widest < 1e-4, "{widest}");
     // Without the resources the texture argument has nothing bound: a clear error with the line.
     let e = interpret::<f64>(p, &r, &args[..5], 1).unwrap_err();
-    assert!(e.contains("no cubemap bound"), "{e}");
+    assert!(e.contains("nothing bound"), "{e}");
     assert!(e.contains("ibl_bake.wgsl:"), "{e}");
 }
 
@@ -130,7 +131,7 @@ fn envelope_of_prefiltered_radiance_contains_the_gpu_bake() {
             .iter()
             .flat_map(|d| [d[0], d[1], d[2], rough, SAMPLES as f32])
             .collect();
-        let out = gpu.run_with(&k, &args, dirs.len(), Some(&texture));
+        let out = gpu.run_with(&k, &args, dirs.len(), &Bound::cube(&texture));
         let env = interpret_with::<Envelope>(p, &r, &args, dirs.len(), Some(&res)).unwrap();
         for (i, d) in dirs.iter().enumerate() {
             let d64 = d.map(|x| x as f64);
@@ -273,7 +274,7 @@ fn envelope_of_one_fetch_contains_the_gpu_at_seams_corners_and_between_levels() 
         }
     }
     let n = cases.len();
-    let out = gpu.run_with(&k, &args, n, Some(&texture));
+    let out = gpu.run_with(&k, &args, n, &Bound::cube(&texture));
     let env = interpret_with::<Envelope>(&p, &r, &args, n, Some(&res)).unwrap();
     let point = interpret_with::<f64>(&p, &r, &args, n, Some(&res)).unwrap();
     let (mut width_sum, mut bound_sum, mut worst_off) = (0.0, 0.0, 0f64);
@@ -476,4 +477,108 @@ fn other_texture_operations_are_unsupported_and_say_where() {
     let e = interpret_with::<Envelope>(&p, &r, &[0.0, 0.0, 1.0], 1, Some(&res)).unwrap_err();
     assert!(e.contains("Gradient"), "{e}");
     assert!(e.contains("fetch.wgsl:3:"), "{e}");
+}
+
+const FETCH_2D: &str = "
+fn fetch2d(table: texture_2d<f32>, s: sampler, u: f32, v: f32) -> vec3<f32> {
+    return textureSampleLevel(table, s, vec2<f32>(u, v), 0.0).rgb;
+}
+fn dims2d(table: texture_2d<f32>, x: f32) -> vec3<f32> {
+    let d = textureDimensions(table);
+    return vec3<f32>(f32(d.x), f32(d.y), f32(textureNumLevels(table))) + x;
+}
+";
+
+#[test]
+fn envelope_of_a_table_fetch_contains_the_gpu_at_centres_edges_and_beyond() {
+    use cpu_ref::texture2d::Texture2d;
+    let gpu = common::gpu();
+    let bits = precision();
+    // A non-square table with steps of 1000× between neighbours, and its fetch at texel centres,
+    // midpoints, sub-texel points off any grid, the edges and beyond them (clamp to edge).
+    let (w, h) = (5usize, 3usize);
+    let mut rng = Rng::new(9);
+    let texels: Vec<[f32; 3]> = (0..w * h)
+        .map(|_| [0, 1, 2].map(|_| (1000f64.powf(rng.uniform()) * 0.01) as f32))
+        .collect();
+    let table = Texture2d::new(w, h, texels);
+    let p = program(FETCH_2D);
+    let r = p.reflect("fetch2d").unwrap();
+    let (k, _) = compile_wrapper(&p, &r, "fetch2d", gpu).unwrap();
+    let plane = gpu.upload_plane(&table).unwrap();
+    let sampler = gpu.trilinear_sampler();
+    let bound = Bound {
+        cubes: vec![],
+        planes: vec![&plane.view],
+        sampler: Some(&sampler),
+    };
+    let res = Resources {
+        cubes: vec![],
+        planes: vec![&table],
+        filter_precision: bits,
+    };
+    let coordinates = |n: usize| -> Vec<f32> {
+        let mut c: Vec<f32> = vec![-0.3, 0.0, 1.0, 1.2, 0.999_9];
+        for i in 0..=2 * n {
+            c.push(i as f32 / (2 * n) as f32);
+        }
+        c.extend((0..23).map(|i| (i as f32 + 0.37) / 23.0));
+        c
+    };
+    let mut args = Vec::new();
+    for &u in &coordinates(w) {
+        for &v in &coordinates(h) {
+            args.extend([u, v]);
+        }
+    }
+    let n = args.len() / 2;
+    let out = gpu.run_with(&k, &args, n, &bound);
+    let env = interpret_with::<Envelope>(&p, &r, &args, n, Some(&res)).unwrap();
+    let point = interpret_with::<f64>(&p, &r, &args, n, Some(&res)).unwrap();
+    // Over the table, per channel: the largest step Δ between any two texels and the largest
+    // texel m.
+    let range = |c: usize| {
+        let v = table.texels.iter().map(|t| t[c] as f64);
+        let (lo, hi) = v.fold((f64::INFINITY, 0f64), |(l, h), x| (l.min(x), h.max(x)));
+        (hi - lo, hi)
+    };
+    let mut widest = 0f64;
+    for i in 0..n {
+        let (u, v) = (args[2 * i] as f64, args[2 * i + 1] as f64);
+        let exact = table.sample(u, v);
+        for c in 0..3 {
+            let (e, g) = (env[i * 3 + c], out[i * 3 + c] as f64);
+            assert!(
+                e.lo <= g && g <= e.hi,
+                "({u}, {v}) channel {c}: GPU {g} outside the envelope [{}, {}] (exact {})",
+                e.lo,
+                e.hi,
+                exact[c]
+            );
+            assert_eq!(
+                point[i * 3 + c],
+                exact[c],
+                "f64 is Texture2d::sample exactly"
+            );
+            // Width: the snapped footprint spans at most two sub-texel steps 2⁻ᵇ per axis, over
+            // which the bilinear moves by at most 2 · 2⁻ᵇ Δ per axis; plus the blend's
+            // arithmetic pad 8ε m on each side and the outward rounding to f32 (an f32 ULP of m
+            // each side).
+            let (delta, m) = range(c);
+            let eps = f32::EPSILON as f64;
+            let bound = 4.0 * 2f64.powi(-(bits.0 as i32)) * delta + 16.0 * eps * m + 2.0 * eps * m;
+            assert!(
+                e.hi - e.lo <= bound,
+                "({u}, {v}): width {} > {bound}",
+                e.hi - e.lo
+            );
+            widest = widest.max((e.hi - e.lo) / bound);
+        }
+    }
+    eprintln!("{n} table fetches: the widest envelope is {widest:.2} of its bound");
+
+    // textureDimensions and textureNumLevels of the table.
+    let q = p.reflect("dims2d").unwrap();
+    let got = interpret_with::<f64>(&p, &q, &[0.0], 1, Some(&res)).unwrap();
+    assert_eq!(got, vec![w as f64, h as f64, 1.0]);
 }

@@ -125,6 +125,10 @@ kernel_tests! {
     dfg_integrals: "dfg_integrals",
     prefiltered_radiance: "prefiltered_radiance",
     sh9_projection: "sh9_projection",
+    dfg_lookup: "dfg_lookup",
+    ibl_specular_radiance: "ibl_specular_radiance",
+    ibl_specular_radiance_mirror: "ibl_specular_radiance_mirror",
+    ibl_diffuse_radiance: "ibl_diffuse_radiance",
 }
 
 #[test]

@@ -133,3 +133,49 @@ fn shrinking_ends_at_one_failing_parameter_set() {
         other => panic!("the mutant should fail: {other:?}"),
     }
 }
+
+#[test]
+fn the_dfg_table_read_with_its_axes_swapped_fails() {
+    let s = run_mutant(
+        "ibl.wgsl",
+        "clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge)",
+        "clamp(vec2<f32>(perceptual_roughness, NoV), edge, 1.0 - edge)",
+        "dfg_lookup",
+    );
+    assert_incorrect(&s, "DFG read at (r, ⟨n·v⟩)");
+}
+
+#[test]
+fn the_dfg_table_read_without_its_clamp_fails() {
+    // The clamp keeps the lookup independent of the sampler's addressing. The mutant wraps the
+    // coordinates as a repeating sampler would: ⟨n·v⟩ = −0.1 then reads near the far edge.
+    let s = run_mutant(
+        "ibl.wgsl",
+        "clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge)",
+        "fract(vec2<f32>(NoV, perceptual_roughness))",
+        "dfg_lookup",
+    );
+    assert_incorrect(&s, "DFG read without the clamp");
+}
+
+#[test]
+fn prefiltered_radiance_fetched_in_the_mirror_direction_fails() {
+    let s = run_mutant(
+        "ibl.wgsl",
+        "let ld = textureSampleLevel(prefiltered, ibl_sampler, d, lod).rgb;",
+        "let ld = textureSampleLevel(prefiltered, ibl_sampler, mirror, lod).rgb;",
+        "ibl_specular_radiance",
+    );
+    assert_incorrect(&s, "LD without the dominant direction");
+}
+
+#[test]
+fn prefiltered_radiance_fetched_at_the_lod_of_alpha_fails() {
+    let s = run_mutant(
+        "ibl.wgsl",
+        "prefiltered_lod(perceptual_roughness, f32(textureNumLevels(prefiltered)))",
+        "prefiltered_lod(perceptual_roughness * perceptual_roughness, f32(textureNumLevels(prefiltered)))",
+        "ibl_specular_radiance_mirror",
+    );
+    assert_incorrect(&s, "LD at lod α (levels − 1)");
+}

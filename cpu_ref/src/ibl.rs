@@ -1,8 +1,12 @@
 //! Image based lighting at run time, the split sum (Karis 2013; Frostbite section 4.9): the twin
 //! of shaders/ibl.wgsl.
 
+#![allow(non_snake_case)]
+
+use crate::cubemap::Cubemap;
 use crate::real::Real;
-use crate::vec3::Vec3;
+use crate::texture2d::Texture2d;
+use crate::vec3::{dot, Vec3};
 use std::f64::consts::PI;
 
 /// Frostbite's dominant direction of the GGX lobe (listing 22): lerp(n, r, s (√s + α)), s = 1 − α.
@@ -77,4 +81,84 @@ pub fn irradiance_sh9<R: Real>(
     (0..9).fold(Vec3::new(R::zero(), R::zero(), R::zero()), |e, k| {
         e + c[k].scale(R::c(band[k]) * y[k])
     })
+}
+
+// ---------------------------------------------------------------- with the baked textures (f64)
+
+/// The table's bilinear interpolant at (max(⟨n·v⟩, 0), r), clamp-to-edge: the table's
+/// (DFG1, DFG2, Burley albedo), linear in ⟨n·v⟩ and r between texel centres and constant beyond
+/// the outer ones.
+pub fn dfg_lookup(dfg: &Texture2d, NoV: f64, perceptual_roughness: f64) -> [f64; 3] {
+    dfg.sample(NoV.max(0.0), perceptual_roughness)
+}
+
+/// LD in direction `d` at the lod of roughness r, times f0 DFG1 + f90 DFG2 at (⟨n·v⟩, r).
+#[allow(clippy::too_many_arguments)]
+fn split_sum_specular(
+    prefiltered: &Cubemap,
+    dfg: &Texture2d,
+    d: Vec3<f64>,
+    NoV: f64,
+    f0: [f64; 3],
+    f90: f64,
+    perceptual_roughness: f64,
+) -> [f64; 3] {
+    let lod = prefiltered_lod(perceptual_roughness, prefiltered.levels.len() as f64);
+    let ld = prefiltered.sample_level(d.to_array(), lod);
+    let [dfg1, dfg2, _] = dfg_lookup(dfg, NoV, perceptual_roughness);
+    [0, 1, 2].map(|c| ld[c] * (f0[c] * dfg1 + f90 * dfg2))
+}
+
+/// The mirror direction of v about n, with ⟨n·v⟩ clamped at 0 as the table is.
+fn clamped_mirror(n: Vec3<f64>, v: Vec3<f64>) -> (Vec3<f64>, f64) {
+    let NoV = dot(n, v).max(0.0);
+    (n.scale(2.0 * NoV) - v, NoV)
+}
+
+/// The split sum's specular radiance toward v, LD fetched in the dominant direction
+/// (Karis 2013, eq. 8; Frostbite listing 24).
+#[allow(clippy::too_many_arguments)]
+pub fn ibl_specular_radiance(
+    prefiltered: &Cubemap,
+    dfg: &Texture2d,
+    n: Vec3<f64>,
+    v: Vec3<f64>,
+    f0: [f64; 3],
+    f90: f64,
+    perceptual_roughness: f64,
+) -> [f64; 3] {
+    let (mirror, NoV) = clamped_mirror(n, v);
+    let a = perceptual_roughness * perceptual_roughness;
+    let d = specular_dominant_direction(n, mirror, a);
+    split_sum_specular(prefiltered, dfg, d, NoV, f0, f90, perceptual_roughness)
+}
+
+/// The same, LD fetched in the mirror direction.
+#[allow(clippy::too_many_arguments)]
+pub fn ibl_specular_radiance_mirror(
+    prefiltered: &Cubemap,
+    dfg: &Texture2d,
+    n: Vec3<f64>,
+    v: Vec3<f64>,
+    f0: [f64; 3],
+    f90: f64,
+    perceptual_roughness: f64,
+) -> [f64; 3] {
+    let (mirror, NoV) = clamped_mirror(n, v);
+    split_sum_specular(prefiltered, dfg, mirror, NoV, f0, f90, perceptual_roughness)
+}
+
+/// Burley's diffuse radiance for albedo 1: E(n)/π from the SH coefficients, times the table's
+/// Burley albedo at (⟨n·v⟩, r) (Frostbite section 4.9.3).
+pub fn ibl_diffuse_radiance(
+    dfg: &Texture2d,
+    n: Vec3<f64>,
+    v: Vec3<f64>,
+    perceptual_roughness: f64,
+    sh: [Vec3<f64>; 9],
+) -> [f64; 3] {
+    let [c0, c1, c2, c3, c4, c5, c6, c7, c8] = sh;
+    let e = irradiance_sh9(n, c0, c1, c2, c3, c4, c5, c6, c7, c8);
+    let albedo = dfg_lookup(dfg, dot(n, v), perceptual_roughness)[2];
+    e.scale(albedo / PI).to_array()
 }

@@ -12,6 +12,7 @@ pub mod ltc;
 pub mod punctual;
 pub mod real;
 pub mod sampling;
+pub mod texture2d;
 pub mod truth;
 pub mod vec3;
 

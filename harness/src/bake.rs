@@ -8,10 +8,12 @@
 use crate::check::{compile_wrapper, PrepareError};
 use crate::gpu::Gpu;
 use crate::shader::Program;
+use crate::texture::Bound;
 use cpu_ref::cubemap::{face_direction, normalize, Cubemap, Level};
 use cpu_ref::ibl_bake::{
     dfg_integrals, prefiltered_radiance, prefiltered_radiance_error_bound, sh9_projection,
 };
+use cpu_ref::texture2d::{self, Texture2d};
 use rayon::prelude::*;
 use std::path::PathBuf;
 
@@ -57,26 +59,12 @@ impl DfgTable {
     /// A bilinear fetch at (⟨n·v⟩, r) with clamp-to-edge addressing, as a GPU sampler returns it.
     pub fn lookup(&self, NoV: f64, r: f64) -> [f64; 3] {
         let (u, v) = Self::coordinates(self.axis, NoV, r);
-        let n = self.size;
-        let (x, y) = (u * n as f64 - 0.5, v * n as f64 - 0.5);
-        let (i, j) = (x.floor(), y.floor());
-        let (fx, fy) = (x - i, y - j);
-        let at = |i: f64, j: f64| {
-            let (i, j) = (
-                i.clamp(0.0, (n - 1) as f64) as usize,
-                j.clamp(0.0, (n - 1) as f64) as usize,
-            );
-            self.texels[j * n + i].map(|x| x as f64)
-        };
-        let (a, b, c, d) = (
-            at(i, j),
-            at(i + 1.0, j),
-            at(i, j + 1.0),
-            at(i + 1.0, j + 1.0),
-        );
-        [0, 1, 2].map(|k| {
-            (a[k] * (1.0 - fx) + b[k] * fx) * (1.0 - fy) + (c[k] * (1.0 - fx) + d[k] * fx) * fy
-        })
+        texture2d::bilinear(self.size, self.size, &self.texels, u, v)
+    }
+
+    /// The table as the texture a shader samples (row j holds roughness coordinate j).
+    pub fn texture(&self) -> Texture2d {
+        Texture2d::new(self.size, self.size, self.texels.clone())
     }
 
     fn arguments(size: usize, axis: DfgAxis, samples: u32) -> Vec<[f64; 3]> {
@@ -186,7 +174,7 @@ pub fn prefilter_gpu(
             .iter()
             .flat_map(|d| [d[0], d[1], d[2], r, samples as f64].map(|x| x as f32))
             .collect();
-        let out = gpu.run_with(&k, &args, 6 * width * width, Some(&texture));
+        let out = gpu.run_with(&k, &args, 6 * width * width, &Bound::cube(&texture));
         out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect()
     }))
 }
@@ -439,7 +427,7 @@ pub fn project_sh9_gpu(
     let args: Vec<f32> = (0..54)
         .flat_map(|i| [(i / 9) as f32, (i % 9) as f32])
         .collect();
-    let out = gpu.run_with(&k, &args, 54, Some(&texture));
+    let out = gpu.run_with(&k, &args, 54, &Bound::cube(&texture));
     let shares: Vec<[f32; 3]> = out.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
     let mut c = [[0.0; 3]; 9];
     for (i, share) in shares.iter().enumerate() {

@@ -149,7 +149,7 @@ fn polar_dir(theta: f64, phi: f64) -> [f64; 3] {
 
 /// Two unit vectors completing w to an orthonormal frame (Frisvad's construction, made safe at
 /// w = −z by Duff et al. 2017).
-fn frame(w: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+pub fn frame(w: [f64; 3]) -> ([f64; 3], [f64; 3]) {
     let s = 1f64.copysign(w[2]);
     let a = -1.0 / (s + w[2]);
     let b = w[0] * w[1] * a;

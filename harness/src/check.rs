@@ -5,11 +5,10 @@ use crate::cases::{geometry, Phys};
 use crate::dispatch::GpuKernel;
 use crate::gpu::Gpu;
 use crate::interp::{Filter, Interp, Resources, Val};
-use crate::kernel::Kernel;
+use crate::kernel::{Kernel, Textures};
 use crate::shader::{Program, Reflected, Ty};
-use crate::texture::CubeTexture;
+use crate::texture::{Bound, Uploaded};
 use crate::verdict::{judge, ApproxCost, CaseRecord, KernelStats, Verdict};
-use cpu_ref::cubemap::Cubemap;
 use cpu_ref::{Envelope, Interval, Real};
 use rayon::prelude::*;
 
@@ -20,8 +19,8 @@ pub struct Prepared {
     pub gpu: GpuKernel,
     /// The composed WGSL the GPU ran (library + generated wrapper).
     pub wgsl: String,
-    /// For a kernel that samples a cube texture: its environment, and the same on the GPU.
-    pub environment: Option<(Cubemap, CubeTexture)>,
+    /// For a kernel that samples textures: its textures, and the same on the GPU.
+    pub textures: Option<(Textures, Uploaded)>,
 }
 
 /// Vulkan's required minimum filtering precision (subTexelPrecisionBits, mipmapPrecisionBits),
@@ -29,18 +28,19 @@ pub struct Prepared {
 pub const VULKAN_MINIMUM_FILTER_PRECISION: (u32, u32) = (4, 4);
 
 impl Prepared {
-    /// Run on the GPU, with the kernel's texture bound when it samples one.
+    /// Run on the GPU, with the kernel's textures bound when it samples some.
     pub fn run_gpu(&self, gpu: &Gpu, args: &[f32], n: usize) -> Vec<f32> {
-        gpu.run_with(&self.gpu, args, n, self.environment.as_ref().map(|e| &e.1))
+        match &self.textures {
+            Some((_, t)) => gpu.run_with(&self.gpu, args, n, &t.bound()),
+            None => gpu.run_with(&self.gpu, args, n, &Bound::NONE),
+        }
     }
-    /// What the interpreter binds: the environment, filtered with the adapter's precision.
+    /// What the interpreter binds: the textures, filtered with the adapter's precision.
     pub fn resources(&self, gpu: &Gpu) -> Option<Resources<'_>> {
         let precision = gpu
             .filter_precision
             .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
-        self.environment
-            .as_ref()
-            .map(|e| Resources::cube(&e.0, precision))
+        self.textures.as_ref().map(|t| t.0.resources(precision))
     }
 }
 
@@ -106,7 +106,7 @@ pub fn compile_wrapper(
             &wgsl,
             reflected.in_stride(),
             reflected.out_stride(),
-            reflected.samples_cube(),
+            &reflected.resources(),
         )
         .map_err(|e| PrepareError(format!("{name}: the GPU wrapper did not compile: {e}")))?;
     Ok((g, wgsl))
@@ -115,15 +115,15 @@ pub fn compile_wrapper(
 pub fn prepare(kernel: Kernel, program: &Program, gpu: &Gpu) -> Result<Prepared, PrepareError> {
     let reflected = reflect(&kernel, program)?;
     let (g, wgsl) = compile_wrapper(program, &reflected, kernel.name, gpu)?;
-    let environment = match kernel.environment().map_err(PrepareError)? {
-        Some(cube) => {
-            let texture = gpu.upload_cube(&cube).map_err(PrepareError)?;
-            Some((cube, texture))
+    let textures = match kernel.textures().map_err(PrepareError)? {
+        Some(t) => {
+            let uploaded = gpu.upload(&t).map_err(PrepareError)?;
+            Some((t, uploaded))
         }
         None => None,
     };
     Ok(Prepared {
-        environment,
+        textures,
         kernel,
         reflected,
         gpu: g,
@@ -178,10 +178,10 @@ pub fn interpret<R: Real>(
     interpret_with(program, reflected, args, n, None)
 }
 
-/// `interpret` for a function that may take a cube texture and a sampler: every
-/// `texture_cube<f32>` parameter is bound to `resources.cubes[0]` and every sampler to the
-/// trilinear sampler, as the generated wrapper binds them (harness/src/texture.rs). Without
-/// resources, sampling is an error naming the line.
+/// `interpret` for a function that may take textures and samplers: its k-th
+/// `texture_cube<f32>` parameter is bound to `resources.cubes[k]`, its k-th `texture_2d<f32>` to
+/// `resources.planes[k]`, and every sampler to the trilinear sampler, as the generated wrapper
+/// binds them (harness/src/texture.rs). Without resources, sampling is an error naming the line.
 pub fn interpret_with<R: Real>(
     program: &Program,
     reflected: &Reflected,
@@ -192,10 +192,17 @@ pub fn interpret_with<R: Real>(
     let stride = reflected.in_stride();
     let mut vals = Vec::with_capacity(reflected.params.len());
     let mut k = 0;
+    let (mut cubes, mut planes) = (0, 0);
     for (_, t) in &reflected.params {
         match t {
             Ty::TextureCube => {
-                vals.push(Val::Cube(0));
+                vals.push(Val::Cube(cubes));
+                cubes += 1;
+                continue;
+            }
+            Ty::Texture2d => {
+                vals.push(Val::Plane(planes));
+                planes += 1;
                 continue;
             }
             Ty::Sampler => {
@@ -279,7 +286,7 @@ pub fn cpu_side_with(
                     // The f64 twin rounds each of its few thousand operations by 2⁻⁵³: 1e-12
                     // relative holds them with room to spare.
                     let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
-                    reference.extend((s.twin)(r.cubes[0], &x).into_iter().map(|v| {
+                    reference.extend((s.twin)(r, &x).into_iter().map(|v| {
                         let pad = 1e-12 * v.abs() + 1e-300;
                         Interval {
                             lo: v - pad,

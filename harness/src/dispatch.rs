@@ -1,8 +1,9 @@
 //! Batched execution on the GPU, split to the device's limits.
 
 use crate::gpu::Gpu;
+use crate::shader::Ty;
 use crate::shader::WRAPPER_WORKGROUP;
-use crate::texture::CubeTexture;
+use crate::texture::Bound;
 use wgpu::util::DeviceExt;
 
 /// A compiled kernel wrapper: its pipeline and how many f32 it reads and writes per case.
@@ -11,8 +12,9 @@ pub struct GpuKernel {
     layout: wgpu::BindGroupLayout,
     pub in_stride: usize,
     pub out_stride: usize,
-    /// The wrapper binds a cube texture and its sampler (bindings 3 and 4).
-    pub samples_cube: bool,
+    /// The function's texture and sampler parameters, in order: the wrapper binds the k-th at
+    /// binding 3 + k (`Reflected::wrapper`).
+    pub resources: Vec<Ty>,
 }
 
 /// Buffers kept on the device between dispatches (for kernel-only throughput).
@@ -34,7 +36,7 @@ impl Gpu {
         wgsl: &str,
         in_stride: usize,
         out_stride: usize,
-        samples_cube: bool,
+        resources: &[Ty],
     ) -> Result<GpuKernel, String> {
         let scope = self.device.push_error_scope(wgpu::ErrorFilter::Validation);
         // An explicit layout, so a kernel without arguments may leave its input binding unused.
@@ -53,25 +55,24 @@ impl Gpu {
             entry(1, wgpu::BufferBindingType::Storage { read_only: false }),
             entry(2, wgpu::BufferBindingType::Uniform),
         ];
-        if samples_cube {
-            let resource = |binding: u32, ty: wgpu::BindingType| wgpu::BindGroupLayoutEntry {
-                binding,
+        for (k, t) in resources.iter().enumerate() {
+            let texture = |view_dimension| wgpu::BindingType::Texture {
+                sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                view_dimension,
+                multisampled: false,
+            };
+            let ty = match t {
+                Ty::TextureCube => texture(wgpu::TextureViewDimension::Cube),
+                Ty::Texture2d => texture(wgpu::TextureViewDimension::D2),
+                Ty::Sampler => wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                other => return Err(format!("a resource of type {}", other.wgsl())),
+            };
+            entries.push(wgpu::BindGroupLayoutEntry {
+                binding: 3 + k as u32,
                 visibility: wgpu::ShaderStages::COMPUTE,
                 ty,
                 count: None,
-            };
-            entries.push(resource(
-                3,
-                wgpu::BindingType::Texture {
-                    sample_type: wgpu::TextureSampleType::Float { filterable: true },
-                    view_dimension: wgpu::TextureViewDimension::Cube,
-                    multisampled: false,
-                },
-            ));
-            entries.push(resource(
-                4,
-                wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
-            ));
+            });
         }
         let layout = self
             .device
@@ -110,7 +111,7 @@ impl Gpu {
             layout,
             in_stride,
             out_stride,
-            samples_cube,
+            resources: resources.to_vec(),
         })
     }
 
@@ -135,16 +136,17 @@ impl Gpu {
     }
 
     pub fn resident(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Resident {
-        self.resident_with(k, input, cases, None)
+        self.resident_with(k, input, cases, &Bound::NONE)
     }
 
-    /// Buffers for `cases` cases, and the cube texture a sampling kernel reads.
+    /// Buffers for `cases` cases, and the textures a sampling kernel reads. Panics when `bound`
+    /// lacks a texture the kernel takes (a caller's mistake, not an input's).
     pub fn resident_with(
         &self,
         k: &GpuKernel,
         input: &[f32],
         cases: usize,
-        cube: Option<&CubeTexture>,
+        bound: &Bound,
     ) -> Resident {
         let input_buf = self
             .device
@@ -181,14 +183,19 @@ impl Gpu {
                 resource: count.as_entire_binding(),
             },
         ];
-        if let (true, Some(c)) = (k.samples_cube, cube) {
+        let (mut cubes, mut planes) = (bound.cubes.iter().copied(), bound.planes.iter().copied());
+        for (i, t) in k.resources.iter().enumerate() {
+            let missing = format!("the kernel takes a {} that nothing is bound to", t.wgsl());
+            let resource = match t {
+                Ty::TextureCube => {
+                    wgpu::BindingResource::TextureView(cubes.next().expect(&missing))
+                }
+                Ty::Texture2d => wgpu::BindingResource::TextureView(planes.next().expect(&missing)),
+                _ => wgpu::BindingResource::Sampler(bound.sampler.expect(&missing)),
+            };
             entries.push(wgpu::BindGroupEntry {
-                binding: 3,
-                resource: wgpu::BindingResource::TextureView(&c.view),
-            });
-            entries.push(wgpu::BindGroupEntry {
-                binding: 4,
-                resource: wgpu::BindingResource::Sampler(&c.sampler),
+                binding: 3 + i as u32,
+                resource,
             });
         }
         let bind = self.device.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -247,24 +254,18 @@ impl Gpu {
     /// Run `cases` cases whose f32 arguments are packed `in_stride` per case; returns
     /// `out_stride` f32 per case. Splits into as many dispatches as the limits need.
     pub fn run(&self, k: &GpuKernel, input: &[f32], cases: usize) -> Vec<f32> {
-        self.run_with(k, input, cases, None)
+        self.run_with(k, input, cases, &Bound::NONE)
     }
 
-    /// `run` for a kernel that samples a cube texture.
-    pub fn run_with(
-        &self,
-        k: &GpuKernel,
-        input: &[f32],
-        cases: usize,
-        cube: Option<&CubeTexture>,
-    ) -> Vec<f32> {
+    /// `run` for a kernel that samples textures.
+    pub fn run_with(&self, k: &GpuKernel, input: &[f32], cases: usize, bound: &Bound) -> Vec<f32> {
         let chunk = self.max_cases_per_dispatch(k);
         let mut out = Vec::with_capacity(cases * k.out_stride);
         let mut start = 0;
         while start < cases {
             let n = chunk.min(cases - start);
             let slice = &input[start * k.in_stride..(start + n) * k.in_stride];
-            let r = self.resident_with(k, slice, n, cube);
+            let r = self.resident_with(k, slice, n, bound);
             self.dispatch_resident(k, &r, 1);
             out.extend(self.read_back(&r, k));
             start += n;

@@ -13,8 +13,11 @@ use crate::environment::load;
 use crate::gpu::Gpu;
 use crate::shader::Program;
 use cpu_ref::cubemap::{normalize, Cubemap, Level};
-use cpu_ref::ibl::{irradiance_sh9, specular_dominant_direction};
+use cpu_ref::ibl::{
+    ibl_diffuse_radiance, ibl_specular_radiance, ibl_specular_radiance_mirror, irradiance_sh9,
+};
 use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
+use cpu_ref::texture2d::Texture2d;
 use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::sampling::Rng;
 use cpu_ref::Vec3;
@@ -73,13 +76,12 @@ pub struct Baked {
     pub warnings: Vec<String>,
 }
 
-/// The split sum's specular radiance as a shader computes it, in f64 on the baked textures:
-/// LD fetched at lod r (levels − 1) in the mirror or the dominant direction, times
-/// f0 DFG1 + f90 DFG2 from a bilinear fetch of the table at (⟨n·v⟩, r).
+/// The split sum's specular radiance as shaders/ibl.wgsl computes it, in f64 on the baked
+/// textures (cpu_ref's twins of `ibl_specular_radiance` and `ibl_specular_radiance_mirror`).
 #[allow(clippy::too_many_arguments)]
 pub fn split_sum_specular(
     b: &Baked,
-    dfg: &DfgTable,
+    dfg: &Texture2d,
     n: [f64; 3],
     v: [f64; 3],
     r: f64,
@@ -87,28 +89,21 @@ pub fn split_sum_specular(
     f90: f64,
     dominant: bool,
 ) -> [f64; 3] {
-    let NoV = (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]).max(0.0);
-    let mirror = [0, 1, 2].map(|i| 2.0 * NoV * n[i] - v[i]);
-    let dir = if dominant {
-        let (nv, rv) = (
-            Vec3::new(n[0], n[1], n[2]),
-            Vec3::new(mirror[0], mirror[1], mirror[2]),
-        );
-        specular_dominant_direction(nv, rv, r * r).to_array()
+    let v3 = |a: [f64; 3]| Vec3::new(a[0], a[1], a[2]);
+    let f = if dominant {
+        ibl_specular_radiance
     } else {
-        mirror
+        ibl_specular_radiance_mirror
     };
-    let ld =
-        b.ld.sample_level(normalize(dir), r * (b.ld.levels.len() - 1) as f64);
-    let [dfg1, dfg2, _] = dfg.lookup(NoV, r);
-    [0, 1, 2].map(|c| ld[c] * (f0[c] * dfg1 + f90 * dfg2))
+    f(&b.ld, dfg, v3(n), v3(v), f0, f90, r)
 }
 
 /// Lambert's and Burley's diffuse radiance (albedo 1) from the SH irradiance: E(n)/π, and for
-/// Burley times the table's third channel, its albedo at (⟨n·v⟩, r) (Frostbite section 4.9.3).
+/// Burley times the table's third channel, its albedo at (⟨n·v⟩, r) (the twin of
+/// `ibl_diffuse_radiance`).
 pub fn split_sum_diffuse(
     b: &Baked,
-    dfg: &DfgTable,
+    dfg: &Texture2d,
     n: [f64; 3],
     v: [f64; 3],
     r: f64,
@@ -116,10 +111,12 @@ pub fn split_sum_diffuse(
 ) -> [f64; 3] {
     let v3 = |a: [f64; 3]| Vec3::new(a[0], a[1], a[2]);
     let c = b.sh.map(v3);
-    let e = irradiance_sh9(v3(n), c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]).to_array();
-    let NoV = (n[0] * v[0] + n[1] * v[1] + n[2] * v[2]).max(0.0);
-    let albedo = if lambert { 1.0 } else { dfg.lookup(NoV, r)[2] };
-    e.map(|x| x / std::f64::consts::PI * albedo)
+    if lambert {
+        let e = irradiance_sh9(v3(n), c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8]);
+        e.scale(1.0 / std::f64::consts::PI).to_array()
+    } else {
+        ibl_diffuse_radiance(dfg, v3(n), v3(v), r, c)
+    }
 }
 
 /// Bake an environment's prefiltered mips (cached) and its SH on the GPU.
@@ -346,6 +343,7 @@ pub fn ibl_cost(
 ) -> Result<IblCost, String> {
     progress("DFG table");
     let (dfg, _) = bake_dfg(gpu, program, s.dfg_size, DfgAxis::Roughness, s.dfg_samples)?;
+    let dfg = dfg.texture();
     let cs = cases(s, 7);
     let (rs, nvs) = cell_centres(s.cells.0, s.cells.1);
     let mut split_sum = Vec::new();

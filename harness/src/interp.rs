@@ -17,6 +17,7 @@
 #![allow(clippy::needless_range_loop)] // lane loops index several parallel columns
 
 use cpu_ref::cubemap::{Cubemap, Level};
+use cpu_ref::texture2d::Texture2d;
 use cpu_ref::{Real, Tri};
 use naga::{
     BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
@@ -62,8 +63,17 @@ pub enum Val<R> {
     Ptr(usize, Option<usize>),
     /// A `texture_cube<f32>` argument: the cubemap `Resources::cubes[k]`, the same for all lanes.
     Cube(usize),
+    /// A `texture_2d<f32>` argument: the table `Resources::planes[k]`.
+    Plane(usize),
     /// A `sampler` argument.
     Sampler(Filter),
+}
+
+/// A texture argument's data.
+#[derive(Clone, Copy)]
+enum Texture<'a> {
+    Cube(&'a Cubemap),
+    Plane(&'a Texture2d),
 }
 
 /// How a sampler filters. pbrcheck binds one kind (harness/src/texture.rs): linear within a level
@@ -79,6 +89,8 @@ pub enum Filter {
 pub struct Resources<'a> {
     /// `Val::Cube(k)` samples `cubes[k]`.
     pub cubes: Vec<&'a Cubemap>,
+    /// `Val::Plane(k)` samples `planes[k]`.
+    pub planes: Vec<&'a Texture2d>,
     /// Vulkan's (subTexelPrecisionBits, mipmapPrecisionBits) as the adapter reports them
     /// (`Gpu::filter_precision`; lavapipe reports (8, 4)): the envelope of a fetch allows a
     /// bilinear weight that far from exact, and the blend between levels likewise.
@@ -90,6 +102,7 @@ impl<'a> Resources<'a> {
     pub fn cube(cube: &'a Cubemap, filter_precision: (u32, u32)) -> Self {
         Resources {
             cubes: vec![cube],
+            planes: vec![],
             filter_precision,
         }
     }
@@ -101,7 +114,7 @@ impl<R: Real> Val<R> {
             Val::F(c) => c.len(),
             Val::I(c, _) => c.len(),
             Val::B(c) => c.len(),
-            Val::Ptr(..) | Val::Cube(_) | Val::Sampler(_) => 0,
+            Val::Ptr(..) | Val::Cube(_) | Val::Plane(_) | Val::Sampler(_) => 0,
         }
     }
     fn component(&self, i: usize) -> Val<R> {
@@ -110,7 +123,7 @@ impl<R: Real> Val<R> {
             Val::I(c, s) => Val::I(vec![c[i].clone()], *s),
             Val::B(c) => Val::B(vec![c[i].clone()]),
             Val::Ptr(l, _) => Val::Ptr(*l, Some(i)),
-            Val::Cube(_) | Val::Sampler(_) => self.clone(),
+            Val::Cube(_) | Val::Plane(_) | Val::Sampler(_) => self.clone(),
         }
     }
     /// Copy lanes where `mask` holds from `src` into self.
@@ -222,7 +235,8 @@ impl<'m> Interp<'m> {
     }
 
     /// `call` for a function that takes textures and samplers: their arguments are `Val::Cube(k)`
-    /// (sampling `resources.cubes[k]`) and `Val::Sampler(Filter::Trilinear)`.
+    /// (sampling `resources.cubes[k]`), `Val::Plane(k)` (`resources.planes[k]`) and
+    /// `Val::Sampler(Filter::Trilinear)`.
     pub fn call_with<R: Real>(
         &self,
         func: Handle<Function>,
@@ -884,7 +898,7 @@ impl<'m> Interp<'m> {
                         span,
                     );
                 }
-                let cube = self.cube_of(f, fr, *image, n, span)?;
+                let texture = self.texture_of(f, fr, *image, n, span)?;
                 let s = self.eval(f, fr, *sampler, n)?;
                 if !matches!(&*s, Val::Sampler(Filter::Trilinear)) {
                     return unsupported("sampling with a sampler that is not an argument", span);
@@ -902,13 +916,24 @@ impl<'m> Interp<'m> {
                     None => vec![R::zero(); n],
                 };
                 let precision = fr.res.map(|r| r.filter_precision).unwrap_or((0, 0));
-                Val::F(sample_cube(cube, d, &lod, precision))
+                Val::F(match texture {
+                    Texture::Cube(cube) => sample_cube(cube, d, &lod, precision),
+                    // one level: every lod reads level 0 (Vulkan clamps it to the chain)
+                    Texture::Plane(t) => sample_plane(t, d, precision),
+                })
             }
             E::ImageQuery { image, query } => {
-                let cube = self.cube_of(f, fr, *image, n, span)?;
+                let texture = self.texture_of(f, fr, *image, n, span)?;
+                // A table's (width, height) and its one level; a cube's chain.
+                let (w0, h0, levels): (i64, i64, Vec<i64>) = match texture {
+                    Texture::Cube(c) => {
+                        let w = c.face_width() as i64;
+                        (w, w, c.levels.iter().map(|l| l.width as i64).collect())
+                    }
+                    Texture::Plane(t) => (t.width as i64, t.height as i64, vec![t.width as i64]),
+                };
                 match query {
                     naga::ImageQuery::Size { level } => {
-                        let w0 = cube.face_width() as i64;
                         let sizes: Vec<i64> = match level {
                             None => vec![w0; n],
                             Some(l) => {
@@ -919,21 +944,32 @@ impl<'m> Interp<'m> {
                                 for &k in &l[0] {
                                     // WGSL: a level outside the chain gives an indeterminate
                                     // value, which an integer cannot carry.
-                                    if !(0..cube.levels.len() as i64).contains(&k) {
+                                    if !(0..levels.len() as i64).contains(&k) {
                                         return unsupported(
                                             "textureDimensions of a level outside the chain",
                                             span,
                                         );
                                     }
-                                    v.push(cube.levels[k as usize].width as i64);
+                                    if matches!(texture, Texture::Plane(_)) && h0 != w0 {
+                                        return unsupported(
+                                            "textureDimensions with a level of a non-square table",
+                                            span,
+                                        );
+                                    }
+                                    v.push(levels[k as usize]);
                                 }
                                 v
                             }
                         };
-                        Val::I(vec![sizes.clone(), sizes], false)
+                        let heights = if level.is_none() {
+                            vec![h0; n]
+                        } else {
+                            sizes.clone()
+                        };
+                        Val::I(vec![sizes, heights], false)
                     }
                     naga::ImageQuery::NumLevels => {
-                        Val::I(vec![vec![cube.levels.len() as i64; n]], false)
+                        Val::I(vec![vec![levels.len() as i64; n]], false)
                     }
                     other => return unsupported(format!("the image query {other:?}"), span),
                 }
@@ -944,24 +980,37 @@ impl<'m> Interp<'m> {
         Ok(Rc::new(v))
     }
 
-    /// The cubemap a texture expression names.
-    fn cube_of<'r, R: Real>(
+    /// The texture a texture expression names.
+    fn texture_of<'r, R: Real>(
         &self,
         f: &Function,
         fr: &mut Frame<'r, R>,
         image: Handle<naga::Expression>,
         n: usize,
         span: Option<u32>,
-    ) -> Res<&'r Cubemap> {
+    ) -> Res<Texture<'r>> {
         let v = self.eval(f, fr, image, n)?;
-        let Val::Cube(k) = &*v else {
-            return unsupported("a texture that is not a texture_cube<f32> argument", span);
+        let bound = match &*v {
+            Val::Cube(k) => fr
+                .res
+                .and_then(|r| r.cubes.get(*k).copied())
+                .map(Texture::Cube),
+            Val::Plane(k) => fr
+                .res
+                .and_then(|r| r.planes.get(*k).copied())
+                .map(Texture::Plane),
+            _ => {
+                return unsupported(
+                    "a texture that is not a texture_cube<f32> or texture_2d<f32> argument",
+                    span,
+                )
+            }
         };
-        match fr.res.and_then(|r| r.cubes.get(*k).copied()) {
-            Some(c) => Ok(c),
+        match bound {
+            Some(t) => Ok(t),
             None => unsupported(
-                "a texture argument with no cubemap bound to it (interpret_with / call_with \
-                 take the resources)",
+                "a texture argument with nothing bound to it (interpret_with / call_with take \
+                 the resources)",
                 span,
             ),
         }
@@ -1753,8 +1802,20 @@ fn face_rectangles(b: [Range; 3], st: f64) -> Option<Vec<(usize, Range, Range)>>
 /// (step 2 of `sample_cube`), and the largest magnitude of the texels read.
 fn level_range(level: &Level, face: usize, x: Range, y: Range) -> ([Range; 3], f64) {
     let w = level.width as i64;
-    let cell = |v: f64| (v.floor() as i64).clamp(-1, w - 1);
-    let (i0, i1, j0, j1) = (cell(x.0), cell(x.1), cell(y.0), cell(y.1));
+    bilinear_range(x, y, (w, w), |i, j| level.texel(face, i, j))
+}
+
+/// The range of a bilinear lookup over a rectangle of texel coordinates of a w × h image whose
+/// texel (i, j) is `texel(i, j)` for i, j ∈ −1..=w, h (beyond the edge, whatever the addressing
+/// gives), and the largest magnitude of the texels read.
+fn bilinear_range(
+    x: Range,
+    y: Range,
+    (w, h): (i64, i64),
+    texel: impl Fn(i64, i64) -> [f64; 3],
+) -> ([Range; 3], f64) {
+    let cell = |v: f64, w: i64| (v.floor() as i64).clamp(-1, w - 1);
+    let (i0, i1, j0, j1) = (cell(x.0, w), cell(x.1, w), cell(y.0, h), cell(y.1, h));
     let mut r = [(f64::INFINITY, f64::NEG_INFINITY); 3];
     let mut mag = 0f64;
     let take = |r: &mut [Range; 3], c: usize, v: f64| {
@@ -1763,7 +1824,7 @@ fn level_range(level: &Level, face: usize, x: Range, y: Range) -> ([Range; 3], f
     if (i1 - i0 + 1) * (j1 - j0 + 1) > MAX_CELLS {
         for j in j0..=j1 + 1 {
             for i in i0..=i1 + 1 {
-                let t = level.texel(face, i, j);
+                let t = texel(i, j);
                 for c in 0..3 {
                     mag = mag.max(t[c].abs());
                     take(&mut r, c, t[c]);
@@ -1775,10 +1836,10 @@ fn level_range(level: &Level, face: usize, x: Range, y: Range) -> ([Range; 3], f
     for j in j0..=j1 {
         for i in i0..=i1 {
             let [a, b, c, e] = [
-                level.texel(face, i, j),
-                level.texel(face, i + 1, j),
-                level.texel(face, i, j + 1),
-                level.texel(face, i + 1, j + 1),
+                texel(i, j),
+                texel(i + 1, j),
+                texel(i, j + 1),
+                texel(i + 1, j + 1),
             ];
             let fx = [x.0, x.1].map(|v| (v - i as f64).clamp(0.0, 1.0));
             let fy = [y.0, y.1].map(|v| (v - j as f64).clamp(0.0, 1.0));
@@ -1795,6 +1856,61 @@ fn level_range(level: &Level, face: usize, x: Range, y: Range) -> ([Range; 3], f
         }
     }
     (r, mag)
+}
+
+/// `textureSampleLevel(t, s, uv, lod)` on a 2D table of one level with the trilinear sampler
+/// (clamp-to-edge addressing), per lane: four columns (rgb, and alpha 1 as uploaded). Every lod
+/// reads level 0, the only one.
+///
+/// f64 and f32 take each lane's point: exactly `Texture2d::sample(u, v)`.
+///
+/// Envelope and Interval take each lane's box U × V and return an interval holding the fetch at
+/// every point of it, and (for Envelope) at every point the device's own errors reach: steps 2
+/// and 4 of `sample_cube` on the one image, with texel coordinates x = u w − ½, y = v h − ½
+/// (the device's conversion off by `st` in u and v, snapped to its sub-texel grid), and texels
+/// beyond the edge the edge's own (clamp to edge). A NaN or infinite coordinate is
+/// indeterminate.
+fn sample_plane<R: Real>(t: &Texture2d, uv: &[Vec<R>], precision: (u32, u32)) -> Vec<Vec<R>> {
+    let n = uv[0].len();
+    let model = fetch_model::<R>(precision);
+    let (w, h) = (t.width as i64, t.height as i64);
+    let texel = |i: i64, j: i64| cpu_ref::texture2d::texel(t.width, t.height, &t.texels, i, j);
+    let mut out: Vec<Vec<R>> = (0..4).map(|_| Vec::with_capacity(n)).collect();
+    for i in 0..n {
+        let rgb: Option<[R; 3]> = match model {
+            FetchModel::Point => {
+                let (u, v) = (uv[0][i].lo(), uv[1][i].lo());
+                (u.is_finite() && v.is_finite()).then(|| t.sample(u, v).map(R::c))
+            }
+            FetchModel::Boxed {
+                st,
+                sub_texel,
+                arithmetic,
+                ..
+            } => {
+                let (u, v) = (
+                    (uv[0][i].lo(), uv[0][i].hi()),
+                    (uv[1][i].lo(), uv[1][i].hi()),
+                );
+                let finite = [u.0, u.1, v.0, v.1].iter().all(|x| x.is_finite());
+                finite.then(|| {
+                    let texels = |r: Range, w: i64| {
+                        let w = w as f64;
+                        snap(((r.0 - st) * w - 0.5, (r.1 + st) * w - 0.5), sub_texel)
+                    };
+                    let (r, mag) = bilinear_range(texels(u, w), texels(v, h), (w, h), texel);
+                    let pad = arithmetic * mag;
+                    r.map(|(lo, hi)| R::c(lo - pad).hull(R::c(hi + pad)))
+                })
+            }
+        };
+        let rgb = rgb.unwrap_or([R::nan(); 3]);
+        for c in 0..3 {
+            out[c].push(rgb[c]);
+        }
+        out[3].push(R::one());
+    }
+    out
 }
 
 /// The range grown to the grid of `divisions` per unit that a device snaps it to (none for 0).

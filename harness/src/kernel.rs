@@ -4,9 +4,11 @@
 //! naga's reflection of the function.
 
 use crate::cases::{Geometry, Phys};
+use crate::interp::Resources;
 use crate::shader::Ty;
 use cpu_ref::brdf::Fd_Lambert;
 use cpu_ref::cubemap::Cubemap;
+use cpu_ref::texture2d::Texture2d;
 use cpu_ref::{Envelope, Interval, Real, Vec3};
 
 /// The twin in cpu_ref, instantiated for each scalar the verdicts need. Arguments and results
@@ -75,16 +77,40 @@ pub const UNIT_WHITE: fn(&Geometry) -> f64 = |_| 1.0;
 /// change the stored pixel by more than one f16 step; a wider one may.
 pub const HALF_FLOAT_BUDGET: f64 = 1.0 / 2048.0;
 
-/// What a kernel that samples a cube texture is checked on: one environment, bound to its
-/// texture on the GPU and in the interpreter, and its twin in f64 given that environment (the
-/// Twin's scalar instantiations take no texture; `check::cpu_side_with` widens its value into
-/// the reference interval).
+/// What a kernel that samples textures is checked on: one environment, bound to its
+/// `texture_cube<f32>` parameter, and optionally a 2D table, bound to its `texture_2d<f32>`
+/// parameter, on the GPU and in the interpreter; and its twin in f64 given those textures (the
+/// Twin's scalar instantiations take no texture; `check::cpu_side_with` widens its value into the
+/// reference interval).
 #[derive(Clone, Copy)]
 pub struct Sampled {
     /// `environment::load(environment, face_width)`, with its whole mip chain.
     pub environment: &'static str,
     pub face_width: usize,
-    pub twin: fn(&Cubemap, &[f64]) -> Vec<f64>,
+    /// The table, when the kernel takes one.
+    pub table: Option<fn() -> Texture2d>,
+    /// Reads `resources.cubes[0]` and `resources.planes[0]`.
+    pub twin: SampledTwin,
+}
+
+/// A sampling kernel's twin: f64 arguments, the bound textures, f64 results.
+pub type SampledTwin = fn(&Resources, &[f64]) -> Vec<f64>;
+
+/// The textures of a `Sampled` kernel, loaded.
+pub struct Textures {
+    pub cube: Cubemap,
+    pub table: Option<Texture2d>,
+}
+
+impl Textures {
+    /// What the interpreter and the twin bind, filtered with the given precision.
+    pub fn resources(&self, filter_precision: (u32, u32)) -> Resources<'_> {
+        Resources {
+            cubes: vec![&self.cube],
+            planes: self.table.iter().collect(),
+            filter_precision,
+        }
+    }
 }
 
 #[derive(Clone, Copy)]
@@ -107,7 +133,7 @@ pub struct Kernel {
     pub budget: f64,
     /// For an approximation: the exact kernel it stands for (what its accuracy costs).
     pub approximates: Option<&'static str>,
-    /// For a kernel that samples a cube texture: the environment it is checked on.
+    /// For a kernel that samples textures: what it is checked on.
     pub sampled: Option<Sampled>,
     /// The result may be negative: a direction, a spherical-harmonic coefficient, or a
     /// truncated expansion of a positive function (which may ring below 0). Every other result
@@ -152,12 +178,13 @@ impl Kernel {
             self.result.wgsl()
         )
     }
-    /// The environment a sampling kernel is checked on.
-    pub fn environment(&self) -> Result<Option<Cubemap>, String> {
+    /// The textures a sampling kernel is checked on.
+    pub fn textures(&self) -> Result<Option<Textures>, String> {
         match self.sampled {
-            Some(s) => Ok(Some(
-                crate::environment::load(s.environment, s.face_width)?.cube,
-            )),
+            Some(s) => Ok(Some(Textures {
+                cube: crate::environment::load(s.environment, s.face_width)?.cube,
+                table: s.table.map(|t| t()),
+            })),
             None => Ok(None),
         }
     }
@@ -176,8 +203,8 @@ impl Kernel {
                         out.push(format!("{n}.{c}"));
                     }
                 }
-                // a texture and its sampler are bound, not read from the input
-                Ty::TextureCube | Ty::Sampler => {}
+                // textures and samplers are bound, not read from the input
+                Ty::TextureCube | Ty::Texture2d | Ty::Sampler => {}
                 _ => out.push(n.to_string()),
             }
         }

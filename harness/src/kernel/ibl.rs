@@ -2,10 +2,13 @@
 #![allow(non_snake_case)]
 
 use super::light_domains::U;
-use super::{cat, v3, Domain, Kernel, Sampled, F, V};
+use super::{cat, v3, Domain, Kernel, Sampled, SampledTwin, F, V};
 use crate::cases::Geometry;
+use cpu_ref::cubemap::Cubemap;
 use cpu_ref::ibl::*;
 use cpu_ref::ibl_bake::*;
+use cpu_ref::texture2d::Texture2d;
+use cpu_ref::Vec3;
 use std::sync::OnceLock;
 
 const IBL: &[&str] = &["common.wgsl", "ibl.wgsl"];
@@ -64,8 +67,8 @@ const DFG_STABLE: Domain = Domain {
 /// Where a filtered fetch is held to f16 precision: nowhere. A conforming device may blend mip
 /// levels with mipmapPrecisionBits and bilinear weights with subTexelPrecisionBits (lavapipe
 /// reports 4 and 8; Vulkan requires 4 and 4), so the envelope of one fetch is a fraction 2⁻⁴ of
-/// the difference between levels, and a bake's is a few per cent (median 3.5% on the
-/// courtyard). Conformance and correctness are judged everywhere; `bake::check_prefilter` and
+/// the difference between levels (or, in a table, between neighbouring texels), and a bake's is
+/// a few per cent (median 3.5% on the courtyard). Conformance and correctness are judged everywhere; `bake::check_prefilter` and
 /// `check_sh9` check the bakes against the tighter bound of the precision a device reports.
 const FILTERED: Domain = Domain {
     contains: |_, _| false,
@@ -87,6 +90,90 @@ const SAMPLED_PARAMS: [(&str, crate::shader::Ty); 2] = [
     ("environment", crate::shader::Ty::TextureCube),
     ("environment_sampler", crate::shader::Ty::Sampler),
 ];
+
+/// The DFG table the run-time kernels are checked on: 16² texels of 64 Hammersley points, baked
+/// on the CPU (small, as the courtyard at 16 px is; the lookup's code is the same at any size).
+fn dfg_check_table() -> Texture2d {
+    static TABLE: OnceLock<Texture2d> = OnceLock::new();
+    TABLE
+        .get_or_init(|| {
+            crate::bake::DfgTable::bake_cpu(16, crate::bake::DfgAxis::Roughness, 64).texture()
+        })
+        .clone()
+}
+
+/// The parameters of the specular split sum, and its arguments: the case's n, v, f0, f90, r.
+const SPLIT_SUM_PARAMS: [(&str, crate::shader::Ty); 8] = [
+    ("n", V),
+    ("v", V),
+    ("f0", V),
+    ("f90", F),
+    ("perceptual_roughness", F),
+    ("prefiltered", crate::shader::Ty::TextureCube),
+    ("dfg", crate::shader::Ty::Texture2d),
+    ("ibl_sampler", crate::shader::Ty::Sampler),
+];
+
+/// The case's (n, v) turned into a frame whose normal sweeps the whole sphere, so that fetches
+/// reach every face and seam: n is the case's light direction, mirrored below the horizon for
+/// half the cases (`pick`), and v keeps its angle to n (θv) in a plane turned about n by the
+/// light's azimuth. In f64, rounded once to f32.
+fn swept_frame(g: &Geometry) -> ([f32; 3], [f32; 3]) {
+    let sign = if pick(g, 2) == 0.0 { 1.0 } else { -1.0 };
+    let n = g.l.map(|x| sign * x as f64);
+    let (t, b) = crate::cases::frame(n);
+    let (sin_v, cos_v) = (g.v[0] as f64, g.v[2] as f64);
+    let phi = (g.l[1] as f64).atan2(g.l[0] as f64);
+    let v =
+        [0, 1, 2].map(|i| (sin_v * (phi.cos() * t[i] + phi.sin() * b[i]) + cos_v * n[i]) as f32);
+    (n.map(|x| x as f32), v)
+}
+
+fn split_sum_args(g: &Geometry) -> Vec<f32> {
+    let (n, v) = swept_frame(g);
+    cat(&[&n, &v, &g.f0, &[g.f90, g.r]])
+}
+
+/// A vector of the twin's f64 arguments.
+fn w3(a: &[f64], k: usize) -> Vec3<f64> {
+    Vec3::new(a[k], a[k + 1], a[k + 2])
+}
+
+/// What the split-sum kernels are checked on: the courtyard's mip chain stands for prefiltered
+/// radiance (the kernel's arithmetic and fetches are what is checked, and they do not depend on
+/// what the levels hold), and the DFG table.
+const fn split_sum_textures(twin: SampledTwin) -> Sampled {
+    Sampled {
+        environment: COURTYARD_16.0,
+        face_width: COURTYARD_16.1,
+        table: Some(dfg_check_table),
+        twin,
+    }
+}
+
+/// cpu_ref's `ibl_specular_radiance` and `ibl_specular_radiance_mirror`.
+type SplitSumSpecular =
+    fn(&Cubemap, &Texture2d, Vec3<f64>, Vec3<f64>, [f64; 3], f64, f64) -> [f64; 3];
+
+/// A specular split sum's twin on the kernel's arguments.
+fn split_sum_twin(f: SplitSumSpecular, r: &crate::interp::Resources, a: &[f64]) -> Vec<f64> {
+    let (n, v, f0) = (w3(a, 0), w3(a, 3), [a[6], a[7], a[8]]);
+    f(r.cubes[0], r.planes[0], n, v, f0, a[9], a[10]).to_vec()
+}
+
+/// The specular split sum, with or without the dominant direction: a filtered fetch of LD.
+const fn split_sum_kernel(name: &'static str, twin: SampledTwin) -> Kernel {
+    Kernel {
+        name,
+        files: IBL,
+        params: &SPLIT_SUM_PARAMS,
+        result: V,
+        args: split_sum_args,
+        sampled: Some(split_sum_textures(twin)),
+        domain: FILTERED,
+        ..Kernel::DEFAULTS
+    }
+}
 
 /// Every kernel of ibl.wgsl and ibl_bake.wgsl.
 pub fn ibl_kernels() -> Vec<Kernel> {
@@ -170,7 +257,10 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             sampled: Some(Sampled {
                 environment: COURTYARD_16.0,
                 face_width: COURTYARD_16.1,
-                twin: |cube, a| prefiltered_radiance(cube, [a[0], a[1], a[2]], a[3], a[4]).to_vec(),
+                table: None,
+                twin: |r, a| {
+                    prefiltered_radiance(r.cubes[0], [a[0], a[1], a[2]], a[3], a[4]).to_vec()
+                },
             }),
             // log2 of the lod has no bound at r = 0 (there LD is the environment itself)
             defined: Domain {
@@ -208,7 +298,8 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             sampled: Some(Sampled {
                 environment: COURTYARD_16.0,
                 face_width: 4,
-                twin: |cube, a| sh9_projection(cube, a[0] as usize, a[1] as usize).to_vec(),
+                table: None,
+                twin: |r, a| sh9_projection(r.cubes[0], a[0] as usize, a[1] as usize).to_vec(),
             }),
             domain: FILTERED,
             signed: true,
@@ -227,6 +318,63 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             // metal): DFG2 (1e-4 as ⟨n·v⟩ → 1) has only its absolute error to give, which that sum
             // dilutes. Burley's albedo, the third, is of the same size.
             relative_to_length: true,
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "dfg_lookup",
+            files: IBL,
+            params: &[
+                ("dfg", crate::shader::Ty::Texture2d),
+                ("dfg_sampler", crate::shader::Ty::Sampler),
+                ("NoV", F),
+                ("perceptual_roughness", F),
+            ],
+            result: V,
+            // ⟨n·v⟩ from −0.1 to 1.1 and r to 1.1: the clamps at both edges are reached.
+            args: |g| vec![1.2 * g.NoV - 0.1, 1.1 * g.r],
+            sampled: Some(split_sum_textures(|r, a| {
+                dfg_lookup(r.planes[0], a[0], a[1]).to_vec()
+            })),
+            domain: FILTERED,
+            relative_to_length: true,
+            ..Kernel::DEFAULTS
+        },
+        split_sum_kernel("ibl_specular_radiance", |r, a| {
+            split_sum_twin(ibl_specular_radiance, r, a)
+        }),
+        split_sum_kernel("ibl_specular_radiance_mirror", |r, a| {
+            split_sum_twin(ibl_specular_radiance_mirror, r, a)
+        }),
+        Kernel {
+            name: "ibl_diffuse_radiance",
+            files: IBL,
+            params: &[
+                ("n", V),
+                ("v", V),
+                ("perceptual_roughness", F),
+                ("dfg", crate::shader::Ty::Texture2d),
+                ("dfg_sampler", crate::shader::Ty::Sampler),
+                SH9_PARAMS[1],
+                SH9_PARAMS[2],
+                SH9_PARAMS[3],
+                SH9_PARAMS[4],
+                SH9_PARAMS[5],
+                SH9_PARAMS[6],
+                SH9_PARAMS[7],
+                SH9_PARAMS[8],
+                SH9_PARAMS[9],
+            ],
+            result: V,
+            args: |g| {
+                let (n, v) = swept_frame(g);
+                cat(&[&n, &v, &[g.r], courtyard_sh9()])
+            },
+            sampled: Some(split_sum_textures(|r, a| {
+                let sh = std::array::from_fn(|k| w3(a, 7 + 3 * k));
+                ibl_diffuse_radiance(r.planes[0], w3(a, 0), w3(a, 3), a[6], sh).to_vec()
+            })),
+            domain: FILTERED,
+            signed: true,
             ..Kernel::DEFAULTS
         },
     ]
