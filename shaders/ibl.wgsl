@@ -85,3 +85,9 @@ fn ibl_diffuse_radiance(n: vec3<f32>, v: vec3<f32>, perceptual_roughness: f32, d
     let albedo = dfg_lookup(dfg, dfg_sampler, max(dot(n, v), 0.0), perceptual_roughness).z;
     return e * (albedo * INV_PI);
 }
+
+// The skybox: the environment's radiance in the direction a camera ray leaves the scene, from
+// level 0 (the unfiltered map) with the trilinear sampler, which filters across face seams.
+fn skybox_radiance(environment: texture_cube<f32>, environment_sampler: sampler, direction: vec3<f32>) -> vec3<f32> {
+    return textureSampleLevel(environment, environment_sampler, direction, 0.0).rgb;
+}

@@ -4,6 +4,7 @@ use crate::{open_gpu, Failure, GpuArgs, EXIT_FAIL};
 use harness::bake::DfgAxis;
 use harness::ibl_cost::{bake, bake_dfg, IblSettings};
 use harness::shader::{Program, Source};
+use harness::skybox::{draw_skybox, Camera};
 use images::Image;
 use std::path::{Path, PathBuf};
 
@@ -29,12 +30,17 @@ pub struct BakeArgs {
     pub dfg_size: usize,
     /// Output folder: dfg.exr (DFG1, DFG2, Burley albedo in R, G, B; ⟨n·v⟩ across, r up),
     /// prefiltered-N.exr per level (the six faces side by side in Vulkan's order +x, −x, +y,
-    /// −y, +z, −z), sh9.json (irradiance coefficients), and a PNG preview of each.
+    /// −y, +z, −z), sh9.json (irradiance coefficients), skybox.exr (the environment as a
+    /// pinhole camera sees it, looking toward −z with a 60° vertical field, drawn on the GPU by
+    /// skybox_radiance), and a PNG preview of each.
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
     #[command(flatten)]
     pub gpu: GpuArgs,
 }
+
+/// The skybox view `bake` draws, in pixels (2:1: at 60° vertical, 98° across).
+const SKYBOX_SIZE: (usize, usize) = (512, 256);
 
 pub fn run(a: BakeArgs) -> Result<u8, Failure> {
     if a.size < 2 || !a.size.is_power_of_two() {
@@ -75,6 +81,10 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
         settings.dfg_samples,
     )
     .map_err(Failure::usage)?;
+    bar.set_message("skybox");
+    let (sky_w, sky_h) = SKYBOX_SIZE;
+    let sky = draw_skybox(&gpu, &program, &baked.cube, &Camera::DEFAULT, SKYBOX_SIZE)
+        .map_err(|e| Failure::usage(e.0))?;
     bar.finish_and_clear();
     for w in &baked.warnings {
         eprintln!("warning: {w}");
@@ -116,6 +126,12 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
         )
         .map_err(|(p, e)| write_error(&p, e))?;
     }
+    let sky = Image {
+        width: sky_w,
+        height: sky_h,
+        rgb: sky,
+    };
+    write_pair(&a.out, "skybox", &sky, exposure(&sky)).map_err(|(p, e)| write_error(&p, e))?;
     let sh = serde_json::json!({
         "environment": baked.name,
         "order": ["Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22"],

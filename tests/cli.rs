@@ -222,9 +222,15 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
         "sh9.json",
         "prefiltered-0.exr",
         "prefiltered-2.png",
+        "skybox.exr",
+        "skybox.png",
     ] {
         assert!(out.join(f).exists(), "{f} missing");
     }
+    // the skybox view is 2:1, and its values are the environment's radiance (finite, ≥ 0)
+    let sky = images::read(&out.join("skybox.exr")).unwrap();
+    assert_eq!((sky.width, sky.height), (512, 256));
+    assert!(sky.rgb.iter().flatten().all(|&x| x.is_finite() && x >= 0.0));
     // the DFG table reads back as EXR at its size, every texel an albedo share in [0, 1.01]
     // (Burley's renormalized albedo exceeds 1 by up to 0.6% at grazing views)
     let dfg = images::read(&out.join("dfg.exr")).unwrap();

@@ -514,6 +514,114 @@ fn the_split_sum_passes_the_white_furnace() {
     eprintln!("white furnace: worst error / tolerance {worst:.3}");
 }
 
+/// The run-time split sum on the GPU at its hard cases: r = 0 and 1, ⟨n·v⟩ = 0 (and just
+/// below, as a normal map gives), the constant map and the sun of 1e5, each normal at a face
+/// centre, a seam or a cube corner. Every GPU value is finite and inside the envelope of the WGSL
+/// (interpreted with the adapter's filtering precision), every envelope is determinate, and on
+/// the white furnace with f0 = f90 = 1 the envelope holds the table's albedo DFG1 + DFG2 at
+/// (max(⟨n·v⟩, 0), r), LD being 1 (Karis 2013: the split sum's first factor of a constant
+/// environment is that constant); the diffuse radiance likewise holds the table's Burley albedo
+/// times E/π = 1 from the white map's SH (c0 = √(4π), `sh9_of_a_constant_environment_gives_pi_l`).
+#[test]
+fn the_run_time_split_sum_is_finite_and_inside_its_envelope_at_the_hard_cases() {
+    use cpu_ref::texture2d::Texture2d;
+    use harness::check::{compile_wrapper, interpret_with};
+    use harness::interp::Resources;
+    use harness::texture::Bound;
+    let gpu = common::gpu();
+    let p = common::shipped();
+    let table = table().texture();
+    let plane = gpu.upload_plane(&table).unwrap();
+    let normals: Vec<[f64; 3]> = vec![
+        [0.0, 0.0, 1.0],
+        [0.0, -1.0, 0.0],
+        normalize([1.0, 1.0, 0.0]),
+        normalize([-1.0, 1.0, 1.0]),
+        normalize([0.3, -0.2, -0.9]),
+    ];
+    let mut cases: Vec<(Vec<f32>, f64, f64)> = Vec::new(); // arguments, clamped ⟨n·v⟩, r
+    for n in &normals {
+        let (t, _) = harness::cases::frame(*n);
+        for NoV in [0.0, -1e-3, 1e-4, 0.5, 1.0] {
+            let s = (1.0f64 - NoV * NoV).sqrt();
+            let v: Vec<f32> = (0..3).map(|k| (NoV * n[k] + s * t[k]) as f32).collect();
+            for r in [0.0f32, 0.045, 0.5, 1.0] {
+                let nf: Vec<f32> = n.iter().map(|&x| x as f32).collect();
+                let NoV32 = (0..3).map(|k| nf[k] as f64 * v[k] as f64).sum::<f64>();
+                cases.push(([&nf[..], &v[..]].concat(), NoV32.max(0.0), r as f64));
+            }
+        }
+    }
+    let count = cases.len();
+    for env_name in ["white", "sun"] {
+        let env = load(env_name, 16).unwrap().cube;
+        let cube = gpu.upload_cube(&env).unwrap();
+        let bound = Bound {
+            cubes: vec![&cube.view],
+            planes: vec![&plane.view],
+            sampler: Some(&cube.sampler),
+        };
+        let res = Resources {
+            cubes: vec![&env],
+            planes: vec![&table],
+            filter_precision: filter_precision(),
+        };
+        let sh = project_sh9(&env);
+        for kernel in [
+            "ibl_specular_radiance",
+            "ibl_specular_radiance_mirror",
+            "ibl_diffuse_radiance",
+        ] {
+            let diffuse = kernel == "ibl_diffuse_radiance";
+            let args: Vec<f32> = cases
+                .iter()
+                .flat_map(|(a, _, r)| {
+                    let r = *r as f32;
+                    if diffuse {
+                        let c: Vec<f32> = sh.iter().flatten().map(|&x| x as f32).collect();
+                        [&a[..], &[r], &c[..]].concat()
+                    } else {
+                        [&a[..], &[1.0, 1.0, 1.0, 1.0, r]].concat()
+                    }
+                })
+                .collect();
+            let r = p.reflect(kernel).unwrap();
+            let (k, _) = compile_wrapper(p, &r, kernel, gpu).unwrap();
+            let out = gpu.run_with(&k, &args, count, &bound);
+            let e = interpret_with::<Envelope>(p, &r, &args, count, Some(&res)).unwrap();
+            for (i, (a, NoV, rough)) in cases.iter().enumerate() {
+                let albedo = Texture2d::sample(&table, *NoV, *rough);
+                for c in 0..3 {
+                    let (g, env_c) = (out[i * 3 + c] as f64, e[i * 3 + c]);
+                    let at = format!("{kernel} on {env_name}, n·v {NoV}, r {rough}, args {a:?}");
+                    assert!(g.is_finite(), "{at}: GPU {g}");
+                    assert!(
+                        env_c.lo.is_finite() && env_c.hi.is_finite(),
+                        "{at}: indeterminate"
+                    );
+                    assert!(
+                        env_c.lo <= g && g <= env_c.hi,
+                        "{at}: GPU {g} outside {env_c:?}"
+                    );
+                    if env_name == "white" {
+                        let want = if diffuse {
+                            albedo[2]
+                        } else {
+                            albedo[0] + albedo[1]
+                        };
+                        // The f32 envelope of the exact lookup (its f64 value ± its own rounding).
+                        let slack = 1e-12 * want.abs();
+                        assert!(
+                            env_c.lo - slack <= want && want <= env_c.hi + slack,
+                            "{at}: the furnace's table albedo {want} outside {env_c:?}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
 // ---------------------------------------------------------------------------------------------
 // 6. Spherical harmonics
 
@@ -894,4 +1002,56 @@ fn the_sh9_midpoint_rule_converges_as_the_square_of_the_texel() {
         d32 > 0.0 && (3.0..5.0).contains(&(d16 / d32)),
         "{d16:e} {d32:e}"
     );
+}
+
+/// The skybox shows each face where the camera looks: on a cube whose six faces are constant,
+/// distinct colours, a camera looking along each axis sees that axis's face (Vulkan's order
+/// +x, −x, +y, −y, +z, −z) at the image centre, and at a face centre the trilinear fetch of a
+/// constant face is that constant exactly (its weights sum to 1 in f32 over equal texels, and the
+/// far-away seams are not reached). Looking toward −z, the image's right edge shows +x and its
+/// top +y: the picture is not mirrored.
+#[test]
+fn the_skybox_shows_each_face_where_the_camera_looks() {
+    use harness::skybox::{draw_skybox, Camera};
+    let w = 8;
+    let colour = |f: usize| [f as f32 + 1.0, 10.0 * (f as f32 + 1.0), 0.5];
+    let level = Level {
+        width: w,
+        faces: std::array::from_fn(|f| vec![colour(f); w * w]),
+    };
+    let cube = Cubemap::with_mips(level);
+    let axes: [[f64; 3]; 6] = [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+    ];
+    let (iw, ih) = (9, 9);
+    for (f, axis) in axes.iter().enumerate() {
+        let up = if axis[1] != 0.0 {
+            [0.0, 0.0, 1.0]
+        } else {
+            [0.0, 1.0, 0.0]
+        };
+        let camera = Camera {
+            forward: *axis,
+            up,
+            fov_y: 0.5,
+        };
+        let img = draw_skybox(common::gpu(), common::shipped(), &cube, &camera, (iw, ih)).unwrap();
+        assert_eq!(img[4 * iw + 4], colour(f), "looking along {axis:?}");
+    }
+    // The default camera, wide: right edge +x (face 0), left −x (1), top +y (2), bottom −y (3).
+    let wide = Camera {
+        fov_y: 2.8,
+        ..Camera::DEFAULT
+    };
+    let img = draw_skybox(common::gpu(), common::shipped(), &cube, &wide, (iw, ih)).unwrap();
+    assert_eq!(img[4 * iw + 8], colour(0), "right");
+    assert_eq!(img[4 * iw], colour(1), "left");
+    assert_eq!(img[4], colour(2), "top");
+    assert_eq!(img[8 * iw + 4], colour(3), "bottom");
+    assert_eq!(img[4 * iw + 4], colour(5), "centre");
 }

@@ -129,6 +129,7 @@ kernel_tests! {
     ibl_specular_radiance: "ibl_specular_radiance",
     ibl_specular_radiance_mirror: "ibl_specular_radiance_mirror",
     ibl_diffuse_radiance: "ibl_diffuse_radiance",
+    skybox_radiance: "skybox_radiance",
 }
 
 #[test]

@@ -162,3 +162,8 @@ pub fn ibl_diffuse_radiance(
     let albedo = dfg_lookup(dfg, dot(n, v), perceptual_roughness)[2];
     e.scale(albedo / PI).to_array()
 }
+
+/// The environment's radiance in direction d: its bilinear interpolant on level 0.
+pub fn skybox_radiance(environment: &Cubemap, direction: Vec3<f64>) -> [f64; 3] {
+    environment.sample_level(direction.to_array(), 0.0)
+}

@@ -14,5 +14,6 @@ pub mod kernel;
 pub mod peer;
 pub mod report;
 pub mod shader;
+pub mod skybox;
 pub mod texture;
 pub mod verdict;

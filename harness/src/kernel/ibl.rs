@@ -377,5 +377,22 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             signed: true,
             ..Kernel::DEFAULTS
         },
+        Kernel {
+            name: "skybox_radiance",
+            files: IBL,
+            params: &[SAMPLED_PARAMS[0], SAMPLED_PARAMS[1], ("direction", V)],
+            result: V,
+            // Directions over the whole sphere (the case's light direction, mirrored below the
+            // horizon for half the cases), so that every face and seam is drawn.
+            args: |g| swept_frame(g).0.to_vec(),
+            sampled: Some(Sampled {
+                environment: COURTYARD_16.0,
+                face_width: COURTYARD_16.1,
+                table: None,
+                twin: |r, a| skybox_radiance(r.cubes[0], w3(a, 0)).to_vec(),
+            }),
+            domain: FILTERED,
+            ..Kernel::DEFAULTS
+        },
     ]
 }
