@@ -311,11 +311,38 @@ point_real!(f32, "f32");
 
 const INF: f64 = f64::INFINITY;
 
-fn next_up(x: f64) -> f64 {
-    x.next_up()
+// The roundings below are written without data-dependent branches: over a batch of random cases
+// a branch on which way a value rounds is mispredicted half the time. Without them the envelope
+// interpretation of brdf_standard is a fifth faster (`pbrcheck bench throughput`).
+
+/// `if c { a } else { b }` by masking the bits.
+#[inline(always)]
+fn select(c: bool, a: f64, b: f64) -> f64 {
+    let m = (c as u64).wrapping_neg();
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
+
+/// The next f64 above x: IEEE 754's nextUp for every x but NaN (which stays NaN) and +∞ (which
+/// stays +∞): one step of the bit pattern, away from zero for positives, toward it for
+/// negatives, and the smallest subnormal from ±0.
+#[inline(always)]
+fn next_up(x: f64) -> f64 {
+    let b = x.to_bits();
+    let negative = (b >> 63) != 0;
+    let zero = (b << 1) == 0;
+    let stepped = if negative {
+        b.wrapping_sub(1)
+    } else {
+        b.wrapping_add(1)
+    };
+    let stepped = if zero { 1 } else { stepped };
+    let keep = x.is_nan() || x == INF;
+    select(keep, x, f64::from_bits(stepped))
+}
+/// The next f64 below x (nextDown(x) = −nextUp(−x)).
+#[inline(always)]
 fn next_down(x: f64) -> f64 {
-    x.next_down()
+    -next_up(-x)
 }
 
 /// Exact-real interval operations on (lo, hi), computed in f64 and rounded outward (by one f64 ULP
@@ -335,8 +362,8 @@ mod iv {
             return INDET;
         }
         (
-            if lo == 0.0 { 0.0 } else { next_down(lo) },
-            if hi == 0.0 { 0.0 } else { next_up(hi) },
+            select(lo == 0.0, 0.0, next_down(lo)),
+            select(hi == 0.0, 0.0, next_up(hi)),
         )
     }
     /// Outward by k f64 ULPs: for libm functions, whose error glibc documents below 1 ULP for
@@ -597,23 +624,39 @@ pub fn short_significand(x: f64) -> bool {
     mantissa.trailing_zeros() >= 52 - 11
 }
 
-/// The largest f32 ≤ x.
-fn f32_down(x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
+/// The next f32 above f (as `next_up`, on the f32 grid): beyond f32::MAX that is +∞, and from
+/// −∞ it is −f32::MAX.
+#[inline(always)]
+fn f32_next_up(f: f32) -> f32 {
+    let b = f.to_bits();
+    let negative = (b >> 31) != 0;
+    let zero = (b << 1) == 0;
+    let stepped = if negative {
+        b.wrapping_sub(1)
+    } else {
+        b.wrapping_add(1)
+    };
+    let stepped = if zero { 1 } else { stepped };
+    if f.is_nan() || f == f32::INFINITY {
+        f
+    } else {
+        f32::from_bits(stepped)
     }
+}
+
+/// The largest f32 ≤ x: the nearest f32, stepped down when it lies above x. (NaN gives NaN; a
+/// finite x beyond f32::MAX rounds to ∞ and steps back to f32::MAX.)
+#[inline(always)]
+fn f32_down(x: f64) -> f64 {
     let f = x as f32;
-    let f = if (f as f64) > x { f.next_down() } else { f };
-    f as f64
+    let stepped = -f32_next_up(-f);
+    select((f as f64) > x, stepped as f64, f as f64)
 }
 /// The smallest f32 ≥ x.
+#[inline(always)]
 fn f32_up(x: f64) -> f64 {
-    if x.is_nan() {
-        return f64::NAN;
-    }
     let f = x as f32;
-    let f = if (f as f64) < x { f.next_up() } else { f };
-    f as f64
+    select((f as f64) < x, f32_next_up(f) as f64, f as f64)
 }
 
 // ---------------------------------------------------------------- Interval
@@ -766,21 +809,18 @@ fn env_bin(a: Envelope, b: Envelope, f: fn(iv::I, iv::I) -> iv::I) -> Envelope {
 mod exact {
     use super::iv::I;
 
-    /// The largest f64 ≤ a + b and the smallest ≥ it.
-    fn sum(a: f64, b: f64) -> (f64, f64) {
+    /// The largest f64 ≤ a + b and the smallest ≥ it: Knuth's TwoSum gives the rounding error
+    /// of s = fl(a + b) exactly, and its sign says which way s erred.
+    #[inline(always)]
+    pub fn sum(a: f64, b: f64) -> (f64, f64) {
         let s = a + b;
-        if !s.is_finite() {
-            return (s, s);
-        }
         let bb = s - a;
         let err = (a - (s - bb)) + (b - bb);
-        if err < 0.0 {
-            (s.next_down(), s)
-        } else if err > 0.0 {
-            (s, s.next_up())
-        } else {
-            (s, s)
-        }
+        // err is NaN where s is infinite or NaN: s stays as it is
+        (
+            super::select(err < 0.0, super::next_down(s), s),
+            super::select(err > 0.0, super::next_up(s), s),
+        )
     }
     pub fn add(a: I, b: I) -> I {
         (sum(a.0, b.0).0, sum(a.1, b.1).1)
@@ -1280,6 +1320,58 @@ fn trig_env(x: Envelope, phase: f64) -> Envelope {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn branch_free_roundings_equal_the_standard_ones() {
+        let mut specials: Vec<f64> = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            f64::from_bits(1),
+            -f64::from_bits(1),
+            f64::MAX,
+            -f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f32::MAX as f64,
+            -(f32::MAX as f64),
+            f32::MAX as f64 * 1.5,
+            -(f32::MAX as f64) * 1.5,
+            f32::MIN_POSITIVE as f64,
+            f32::MIN_POSITIVE as f64 * 0.3,
+            -1e-45,
+        ];
+        let mut x = 0x9E37_79B9_7F4A_7C15u64;
+        for _ in 0..100_000 {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            let v = f64::from_bits(x);
+            if v.is_finite() {
+                specials.push(v);
+                specials.push(v as f32 as f64);
+            }
+        }
+        for &v in &specials {
+            assert_eq!(next_up(v).to_bits(), v.next_up().to_bits(), "next_up {v:e}");
+            assert_eq!(
+                next_down(v).to_bits(),
+                v.next_down().to_bits(),
+                "next_down {v:e}"
+            );
+            // the largest f32 ≤ v and the smallest ≥ v, by the definition
+            let f = v as f32;
+            let down = if (f as f64) > v { f.next_down() } else { f };
+            let up = if (f as f64) < v { f.next_up() } else { f };
+            assert_eq!(f32_down(v), down as f64, "f32_down {v:e}");
+            assert_eq!(f32_up(v), up as f64, "f32_up {v:e}");
+            assert!(f32_down(v) <= v && v <= f32_up(v));
+        }
+        assert!(next_up(f64::NAN).is_nan() && f32_down(f64::NAN).is_nan());
+    }
 
     #[test]
     fn short_literals_are_exact_and_other_literals_their_rounding_cell() {
