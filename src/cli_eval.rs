@@ -19,7 +19,8 @@ pub enum Backend {
 
 #[derive(clap::Args)]
 pub struct EvalArgs {
-    /// The kernel (see `pbrcheck kernels`).
+    /// The kernel (see `pbrcheck kernels`, which also names the textures a sampling kernel is
+    /// bound to on every backend; they are not read from the CSV).
     pub kernel: String,
     #[arg(long, value_enum)]
     pub backend: Backend,

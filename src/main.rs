@@ -100,6 +100,9 @@ fn main() -> ExitCode {
         Command::Kernels => {
             for k in harness::kernel::registry() {
                 println!("{}\n    domain: {}", k.signature(), k.domain.describe);
+                if let Some(t) = k.textures_described() {
+                    println!("    textures: {t}");
+                }
             }
             Ok(0)
         }

@@ -178,6 +178,23 @@ impl Kernel {
             self.result.wgsl()
         )
     }
+    /// What a sampling kernel's texture parameters are bound to, for people.
+    pub fn textures_described(&self) -> Option<String> {
+        let s = self.sampled?;
+        let takes = |t: Ty| self.params.iter().any(|p| p.1 == t);
+        let mut parts = Vec::new();
+        if takes(Ty::TextureCube) {
+            parts.push(format!(
+                "{} at {} px with its mip chain",
+                s.environment, s.face_width
+            ));
+        }
+        if let (true, Some(t)) = (takes(Ty::Texture2d), s.table) {
+            let t = t();
+            parts.push(format!("the DFG table at {}×{}", t.width, t.height));
+        }
+        Some(parts.join("; "))
+    }
     /// The textures a sampling kernel is checked on.
     pub fn textures(&self) -> Result<Option<Textures>, String> {
         match self.sampled {
