@@ -294,6 +294,15 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
             let _ = (p.kernel.twin.interval)(&buf);
         }
     });
+    let c_value = part(&|| {
+        let mut buf = vec![0f64; stride];
+        for a in split_args.chunks(stride) {
+            for (b, &x) in buf.iter_mut().zip(a) {
+                *b = x as f64;
+            }
+            let _ = (p.kernel.twin.f64)(&buf);
+        }
+    });
     // (d) end to end: arguments, GPU, CPU, verdicts and statistics
     let d: Vec<f64> = (0..repeat)
         .map(|_| {
@@ -319,6 +328,7 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
             "c_one_thread_envelope": c_env,
             "c_one_thread_wgsl_interval": c_math,
             "c_one_thread_reference_interval": c_ref,
+            "c_one_thread_reference_f64": c_value,
             "d_end_to_end": d,
             "harmonic_bound_b_c": bound,
             "d_over_bound": d / bound,
@@ -337,8 +347,9 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
         println!("(b) GPU kernel, resident buffers {:>14.0} cases/s", b);
         println!("(c) CPU side of the verdicts     {:>14.0} cases/s", c);
         println!(
-            "    one thread: envelope {:.0}/s, WGSL interval {:.0}/s, reference interval {:.0}/s",
-            c_env, c_math, c_ref
+            "    one thread: envelope {:.0}/s, WGSL interval {:.0}/s, reference f64 {:.0}/s \
+             (reference interval {:.0}/s, only where the f64 value is outside the WGSL's)",
+            c_env, c_math, c_value, c_ref
         );
         println!("(d) end to end, checked          {:>14.0} cases/s", d);
         println!(

@@ -161,11 +161,51 @@ pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> Arguments {
 }
 
 /// CPU results of a batch, component-major per case: envelope and interval of the WGSL, and the
-/// reference's interval.
+/// reference: its f64 value, and an interval that contains its tight interval's overlap with the
+/// WGSL's (`cpu_side_with`).
 pub struct CpuResults {
     pub envelope: Vec<Envelope>,
     pub math: Vec<Interval>,
     pub reference: Vec<Interval>,
+    pub reference_value: Vec<f64>,
+}
+
+/// The reference's interval on one case's f32 arguments. A sampling kernel's twin is f64 only:
+/// it rounds each of its few thousand operations by 2⁻⁵³, and 1e-12 relative holds them with
+/// room to spare.
+pub fn reference_interval(
+    kernel: &Kernel,
+    row: &[f32],
+    resources: Option<&Resources>,
+) -> Vec<Interval> {
+    match (kernel.sampled, resources) {
+        (Some(s), Some(r)) => {
+            let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
+            (s.twin)(r, &x)
+                .into_iter()
+                .map(|v| {
+                    let pad = 1e-12 * v.abs() + 1e-300;
+                    Interval {
+                        lo: v - pad,
+                        hi: v + pad,
+                    }
+                })
+                .collect()
+        }
+        _ => {
+            let x: Vec<Interval> = row.iter().map(|&v| Interval::from_f32(v)).collect();
+            (kernel.twin.interval)(&x)
+        }
+    }
+}
+
+/// The reference's f64 value on one case's f32 arguments.
+pub fn reference_value(kernel: &Kernel, row: &[f32], resources: Option<&Resources>) -> Vec<f64> {
+    let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
+    match (kernel.sampled, resources) {
+        (Some(s), Some(r)) => (s.twin)(r, &x),
+        _ => (kernel.twin.f64)(&x),
+    }
 }
 
 /// Interpret the WGSL function over columns of arguments with scalar R; row-major result.
@@ -279,39 +319,38 @@ pub fn cpu_side_with(
             let env = interpret_with::<Envelope>(program, reflected, a, m, resources)?;
             let math = interpret_with::<Interval>(program, reflected, a, m, resources)?;
             let mut reference = Vec::with_capacity(m * out_w);
-            let mut buf = vec![Interval::zero(); stride];
+            let mut value = Vec::with_capacity(m * out_w);
             for i in 0..m {
                 let row = &a[i * stride..(i + 1) * stride];
-                if let (Some(s), Some(r)) = (kernel.sampled, resources) {
-                    // The f64 twin rounds each of its few thousand operations by 2⁻⁵³: 1e-12
-                    // relative holds them with room to spare.
-                    let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
-                    reference.extend((s.twin)(r, &x).into_iter().map(|v| {
-                        let pad = 1e-12 * v.abs() + 1e-300;
-                        Interval {
-                            lo: v - pad,
-                            hi: v + pad,
-                        }
-                    }));
-                    continue;
+                let p = reference_value(kernel, row, resources);
+                // Correctness asks whether the WGSL's tight interval overlaps the reference's. The
+                // reference's f64 value lies inside the reference's interval (tests/reference.rs),
+                // so where it also lies inside the WGSL's, they overlap, and that point stands for
+                // the reference's interval; elsewhere the interval is computed.
+                let math_i = &math[i * out_w..(i + 1) * out_w];
+                let proven = kernel.sampled.is_none()
+                    && p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi);
+                if proven {
+                    reference.extend(p.iter().map(|&p| Interval { lo: p, hi: p }));
+                } else {
+                    reference.extend(reference_interval(kernel, row, resources));
                 }
-                for j in 0..stride {
-                    buf[j] = Interval::from_f32(row[j]);
-                }
-                reference.extend((kernel.twin.interval)(&buf));
+                value.extend(p);
             }
-            Ok((env, math, reference))
+            Ok((env, math, reference, value))
         })
         .collect();
     let mut r = CpuResults {
         envelope: Vec::with_capacity(n * out_w),
         math: Vec::with_capacity(n * out_w),
         reference: Vec::with_capacity(n * out_w),
+        reference_value: Vec::with_capacity(n * out_w),
     };
-    for (e, m, f) in parts? {
+    for (e, m, f, v) in parts? {
         r.envelope.extend(e);
         r.math.extend(m);
         r.reference.extend(f);
+        r.reference_value.extend(v);
     }
     Ok(r)
 }
@@ -353,6 +392,7 @@ pub fn run_batch(
             &cpu.envelope[r.clone()],
             &cpu.math[r.clone()],
             &cpu.reference[r.clone()],
+            &cpu.reference_value[r.clone()],
             p.kernel.budget,
             in_domain[i],
             white[i],
@@ -367,10 +407,15 @@ pub fn run_batch(
                     .map(|e| (e.lo, e.hi))
                     .collect(),
                 math: cpu.math[r.clone()].iter().map(|e| (e.lo, e.hi)).collect(),
-                reference: cpu.reference[r.clone()]
-                    .iter()
-                    .map(|e| (e.lo, e.hi))
-                    .collect(),
+                // the whole interval, not the point that stood for it
+                reference: reference_interval(
+                    &p.kernel,
+                    &args[i * si..(i + 1) * si],
+                    resources.as_ref(),
+                )
+                .iter()
+                .map(|e| (e.lo, e.hi))
+                .collect(),
                 verdict: v,
             },
             &v,

@@ -74,6 +74,7 @@ pub fn judge(
     envelope: &[Envelope],
     math: &[Interval],
     reference: &[Interval],
+    reference_value: &[f64],
     budget: f64,
     in_domain: bool,
     white: f64,
@@ -113,7 +114,7 @@ pub fn judge(
         let w = relative_width(e, white, magnitude);
         v.width = v.width.max(w);
         v.stability &= !indet && w <= budget;
-        let exact = 0.5 * (r.lo + r.hi);
+        let exact = reference_value[c];
         let ulp = if g.is_finite() && exact.is_finite() {
             (g - exact).abs() / ulp_f32(exact)
         } else {
