@@ -609,8 +609,10 @@ fn the_run_time_split_sum_is_finite_and_inside_its_envelope_at_the_hard_cases() 
                         } else {
                             albedo[0] + albedo[1]
                         };
-                        // The f32 envelope of the exact lookup (its f64 value ± its own rounding).
-                        let slack = 1e-12 * want.abs();
+                        // `want` is the f64 bilinear fetch: four products and three sums of
+                        // texels ≤ 1.01 with weights ≤ 1, each rounded by at most 2⁻⁵³ of a value
+                        // ≤ 1.01 (and DFG1 + DFG2 one more sum): under 16 · 2⁻⁵³ in all.
+                        let slack = 16.0 * 2f64.powi(-53);
                         assert!(
                             env_c.lo - slack <= want && want <= env_c.hi + slack,
                             "{at}: the furnace's table albedo {want} outside {env_c:?}"
