@@ -2,7 +2,9 @@
 
 use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs};
 use cpu_ref::Envelope;
-use harness::check::{interpret_with, prepare, reflect, VULKAN_MINIMUM_FILTER_PRECISION};
+use harness::check::{
+    interpret_with, prepare, reference_value, reflect, VULKAN_MINIMUM_FILTER_PRECISION,
+};
 use harness::kernel::{find, registry};
 use std::path::PathBuf;
 
@@ -167,11 +169,7 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             // the twin reads the textures' values, not their filtering precision
             let resources = textures.as_ref().map(|t| t.resources((0, 0)));
             for (i, c) in cells.iter_mut().enumerate() {
-                let a: Vec<f64> = rows[i].iter().map(|&x| x as f64).collect();
-                let value = match (kernel.sampled, &resources) {
-                    (Some(s), Some(r)) => (s.twin)(r, &a),
-                    _ => (kernel.twin.f64)(&a),
-                };
+                let value = reference_value(&kernel, &rows[i], resources.as_ref());
                 c.extend(value.iter().map(|x| format!("{x:e}")));
             }
         }

@@ -170,33 +170,34 @@ pub struct CpuResults {
     pub reference_value: Vec<f64>,
 }
 
-/// The reference's interval on one case's f32 arguments. A sampling kernel's twin is f64 only:
-/// it rounds each of its few thousand operations by 2⁻⁵³, and 1e-12 relative holds them with
-/// room to spare.
+/// The reference's interval on one case's f32 arguments.
 pub fn reference_interval(
     kernel: &Kernel,
     row: &[f32],
     resources: Option<&Resources>,
 ) -> Vec<Interval> {
     match (kernel.sampled, resources) {
-        (Some(s), Some(r)) => {
-            let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
-            (s.twin)(r, &x)
-                .into_iter()
-                .map(|v| {
-                    let pad = 1e-12 * v.abs() + 1e-300;
-                    Interval {
-                        lo: v - pad,
-                        hi: v + pad,
-                    }
-                })
-                .collect()
-        }
+        (Some(_), Some(_)) => sampled_interval(&reference_value(kernel, row, resources)),
         _ => {
             let x: Vec<Interval> = row.iter().map(|&v| Interval::from_f32(v)).collect();
             (kernel.twin.interval)(&x)
         }
     }
+}
+
+/// A sampling kernel's twin is f64 only: it rounds each of its few thousand operations by 2⁻⁵³,
+/// and 1e-12 relative around its value holds them with room to spare.
+fn sampled_interval(value: &[f64]) -> Vec<Interval> {
+    value
+        .iter()
+        .map(|&v| {
+            let pad = 1e-12 * v.abs() + 1e-300;
+            Interval {
+                lo: v - pad,
+                hi: v + pad,
+            }
+        })
+        .collect()
 }
 
 /// The reference's f64 value on one case's f32 arguments.
@@ -328,9 +329,10 @@ pub fn cpu_side_with(
                 // so where it also lies inside the WGSL's, they overlap, and that point stands for
                 // the reference's interval; elsewhere the interval is computed.
                 let math_i = &math[i * out_w..(i + 1) * out_w];
-                let proven = kernel.sampled.is_none()
-                    && p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi);
-                if proven {
+                if kernel.sampled.is_some() && resources.is_some() {
+                    // the twin is f64 only: its interval is its value, padded
+                    reference.extend(sampled_interval(&p));
+                } else if p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi) {
                     reference.extend(p.iter().map(|&p| Interval { lo: p, hi: p }));
                 } else {
                     reference.extend(reference_interval(kernel, row, resources));
