@@ -925,17 +925,18 @@ impl<'m> Interp<'m> {
             E::ImageQuery { image, query } => {
                 let texture = self.texture_of(f, fr, *image, n, span)?;
                 // A table's (width, height) and its one level; a cube's chain.
-                let (w0, h0, levels): (i64, i64, Vec<i64>) = match texture {
-                    Texture::Cube(c) => {
-                        let w = c.face_width() as i64;
-                        (w, w, c.levels.iter().map(|l| l.width as i64).collect())
-                    }
-                    Texture::Plane(t) => (t.width as i64, t.height as i64, vec![t.width as i64]),
+                let levels: Vec<(i64, i64)> = match texture {
+                    Texture::Cube(c) => c
+                        .levels
+                        .iter()
+                        .map(|l| (l.width as i64, l.width as i64))
+                        .collect(),
+                    Texture::Plane(t) => vec![(t.width as i64, t.height as i64)],
                 };
                 match query {
                     naga::ImageQuery::Size { level } => {
-                        let sizes: Vec<i64> = match level {
-                            None => vec![w0; n],
+                        let sizes: Vec<(i64, i64)> = match level {
+                            None => vec![levels[0]; n],
                             Some(l) => {
                                 let Val::I(l, _) = &*self.eval(f, fr, *l, n)? else {
                                     return unsupported("a non-integer texture level", span);
@@ -950,23 +951,13 @@ impl<'m> Interp<'m> {
                                             span,
                                         );
                                     }
-                                    if matches!(texture, Texture::Plane(_)) && h0 != w0 {
-                                        return unsupported(
-                                            "textureDimensions with a level of a non-square table",
-                                            span,
-                                        );
-                                    }
                                     v.push(levels[k as usize]);
                                 }
                                 v
                             }
                         };
-                        let heights = if level.is_none() {
-                            vec![h0; n]
-                        } else {
-                            sizes.clone()
-                        };
-                        Val::I(vec![sizes, heights], false)
+                        let (widths, heights) = sizes.into_iter().unzip();
+                        Val::I(vec![widths, heights], false)
                     }
                     naga::ImageQuery::NumLevels => {
                         Val::I(vec![vec![levels.len() as i64; n]], false)
