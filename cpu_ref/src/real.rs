@@ -322,23 +322,33 @@ fn select(c: bool, a: f64, b: f64) -> f64 {
     f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
 }
 
-/// The next f64 above x: IEEE 754's nextUp for every x but NaN (which stays NaN) and +∞ (which
-/// stays +∞): one step of the bit pattern, away from zero for positives, toward it for
-/// negatives, and the smallest subnormal from ±0.
-#[inline(always)]
-fn next_up(x: f64) -> f64 {
-    let b = x.to_bits();
-    let negative = (b >> 63) != 0;
-    let zero = (b << 1) == 0;
-    let stepped = if negative {
-        b.wrapping_sub(1)
-    } else {
-        b.wrapping_add(1)
+/// nextUp on the grid of one float type: IEEE 754's nextUp for every x but NaN (which stays NaN)
+/// and +∞ (which stays +∞): one step of the bit pattern, away from zero for positives, toward it
+/// for negatives, and the smallest subnormal from ±0 (so −∞ goes to −MAX, and MAX to +∞).
+macro_rules! next_up_on {
+    ($name:ident, $t:ty, $sign_bit:expr) => {
+        #[inline(always)]
+        fn $name(x: $t) -> $t {
+            let b = x.to_bits();
+            let negative = (b >> $sign_bit) != 0;
+            let zero = (b << 1) == 0;
+            let stepped = if negative {
+                b.wrapping_sub(1)
+            } else {
+                b.wrapping_add(1)
+            };
+            let stepped = if zero { 1 } else { stepped };
+            if x.is_nan() || x == <$t>::INFINITY {
+                x
+            } else {
+                <$t>::from_bits(stepped)
+            }
+        }
     };
-    let stepped = if zero { 1 } else { stepped };
-    let keep = x.is_nan() || x == INF;
-    select(keep, x, f64::from_bits(stepped))
 }
+next_up_on!(next_up, f64, 63);
+next_up_on!(f32_next_up, f32, 31);
+
 /// The next f64 below x (nextDown(x) = −nextUp(−x)).
 #[inline(always)]
 fn next_down(x: f64) -> f64 {
@@ -622,26 +632,6 @@ pub fn short_significand(x: f64) -> bool {
     }
     let mantissa = x.to_bits() & ((1u64 << 52) - 1);
     mantissa.trailing_zeros() >= 52 - 11
-}
-
-/// The next f32 above f (as `next_up`, on the f32 grid): beyond f32::MAX that is +∞, and from
-/// −∞ it is −f32::MAX.
-#[inline(always)]
-fn f32_next_up(f: f32) -> f32 {
-    let b = f.to_bits();
-    let negative = (b >> 31) != 0;
-    let zero = (b << 1) == 0;
-    let stepped = if negative {
-        b.wrapping_sub(1)
-    } else {
-        b.wrapping_add(1)
-    };
-    let stepped = if zero { 1 } else { stepped };
-    if f.is_nan() || f == f32::INFINITY {
-        f
-    } else {
-        f32::from_bits(stepped)
-    }
 }
 
 /// The largest f32 ≤ x: the nearest f32, stepped down when it lies above x. (NaN gives NaN; a
