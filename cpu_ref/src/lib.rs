@@ -8,6 +8,7 @@ pub mod brdf;
 pub mod cubemap;
 pub mod ibl;
 pub mod ibl_bake;
+pub mod lanes;
 pub mod ltc;
 pub mod punctual;
 pub mod real;

@@ -19,6 +19,7 @@
 //! that may be 0, log of a value that may be ≤ 0, pow of a base that may be ≤ 0, acos outside
 //! [-1, 1], an overflow, a NaN input). It is then `[-∞, +∞]`.
 
+use crate::lanes;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -64,6 +65,16 @@ impl Tri {
     /// Whether the comparison may be true.
     pub fn may(self) -> bool {
         self != Tri::False
+    }
+    /// `True` where `t` holds, `False` where `f` does, `Both` where neither (never both), with no
+    /// branch.
+    #[inline(always)]
+    pub fn of(t: bool, f: bool) -> Tri {
+        match (t as u8) | ((f as u8) << 1) {
+            1 => Tri::True,
+            2 => Tri::False,
+            _ => Tri::Both,
+        }
     }
 }
 
@@ -114,6 +125,7 @@ pub trait Real:
     fn round(self) -> Self;
     fn trunc(self) -> Self;
     /// A sum of products, with the dot product's accuracy (WGSL: inherited from the sum of x[i]*y[i]).
+    #[inline(always)]
     fn dot(x: &[Self], y: &[Self]) -> Self {
         let mut s = x[0] * y[0];
         for i in 1..x.len() {
@@ -125,36 +137,41 @@ pub trait Real:
     /// Σ x[i]², as dot(x, x): never below 0, since each term is one value times itself (f32
     /// rounds x·x to ≥ 0, and sums of non-negative terms stay non-negative). An interval that
     /// takes the two factors as independent may dip below 0; those override this.
+    #[inline(always)]
     fn sum_of_squares(x: &[Self]) -> Self {
         Self::dot(x, x)
     }
 
-    /// The value of a chain of additions whose order an implementation may change (WGSL
-    /// §"Reassociation and Fusion"), terms negated where `negate` says: `None` when this scalar
-    /// does not model reassociation (its source-order value stands).
-    fn reassociated_sum(_terms: &[Self], _negate: &[bool]) -> Option<Self> {
+    /// For every lane i, the value of a chain of additions over `terms[j][i]` whose order an
+    /// implementation may change (WGSL §"Reassociation and Fusion"), terms negated where `negate`
+    /// says: `None` when this scalar does not model reassociation (its source-order value stands).
+    fn reassociated_sum(_terms: &[&[Self]], _negate: &[bool]) -> Option<Vec<Self>> {
         None
     }
     /// The same for a chain of multiplications and divisions (`inverse` marks divisors).
-    fn reassociated_product(_factors: &[Self], _inverse: &[bool]) -> Option<Self> {
+    fn reassociated_product(_factors: &[&[Self]], _inverse: &[bool]) -> Option<Vec<Self>> {
         None
     }
 
     fn lt(self, o: Self) -> Tri;
     fn le(self, o: Self) -> Tri;
     fn eq(self, o: Self) -> Tri;
+    #[inline(always)]
     fn gt(self, o: Self) -> Tri {
         o.lt(self)
     }
+    #[inline(always)]
     fn ge(self, o: Self) -> Tri {
         o.le(self)
     }
+    #[inline(always)]
     fn ne(self, o: Self) -> Tri {
         self.eq(o).negate()
     }
     /// The smallest value of this type that contains both.
     fn hull(self, o: Self) -> Self;
     /// `a` where the condition holds, `b` where not, their hull where it may go either way.
+    #[inline(always)]
     fn select(c: Tri, a: Self, b: Self) -> Self {
         match c {
             Tri::True => a,
@@ -175,27 +192,34 @@ pub trait Real:
     }
 
     // Derived operations, written once for every scalar.
+    #[inline(always)]
     fn zero() -> Self {
         Self::c(0.0)
     }
+    #[inline(always)]
     fn one() -> Self {
         Self::from_f32(1.0)
     }
+    #[inline(always)]
     fn clamp(self, lo: Self, hi: Self) -> Self {
         self.max(lo).min(hi)
     }
+    #[inline(always)]
     fn saturate(self) -> Self {
         self.clamp(Self::zero(), Self::one())
     }
+    #[inline(always)]
     fn sqr(self) -> Self {
         self * self
     }
     /// x⁵ by multiplications: x·x·x·x·x has none of pow(0, 5)'s trouble.
+    #[inline(always)]
     fn pow5(self) -> Self {
         let x2 = self * self;
         x2 * x2 * self
     }
     /// WGSL's mix: inherited from x·(1 − a) + y·a.
+    #[inline(always)]
     fn mix(self, y: Self, a: Self) -> Self {
         self * (Self::one() - a) + y * a
     }
@@ -355,6 +379,134 @@ fn next_down(x: f64) -> f64 {
     -next_up(-x)
 }
 
+/// f64 arithmetic rounded toward −∞ and toward +∞, returned as (down, up), without branches or
+/// a change of rounding mode: the nearest result, stepped by one f64 where an exact residual says
+/// that it erred that way. The residuals are error-free: Knuth's TwoSum for a + b, and with an FMA
+/// a·b − fl(a·b), a − fl(a/b)·b and a − fl(√a)², each exactly representable in f64 when nothing
+/// underflows (Muller et al., "Handbook of Floating-Point Arithmetic", 2nd ed. 2018, §4.2 and
+/// §4.4). Below 2⁻⁹⁰⁰ that may fail, and a nonzero result there is stepped both ways.
+mod dir {
+    use super::{next_down, next_up, select};
+
+    /// Below this magnitude a residual may have underflowed (2⁻⁹⁰⁰, far above 2⁻⁹⁶⁹ where it can).
+    const TINY: f64 = f64::from_bits((1023 - 900) << 52);
+
+    #[inline(always)]
+    fn step(x: f64, low: bool, high: bool) -> (f64, f64) {
+        (select(low, next_down(x), x), select(high, next_up(x), x))
+    }
+    /// a + b. Its rounding error is exact (TwoSum), and NaN where the sum is infinite or NaN,
+    /// which then stays as it is.
+    #[inline(always)]
+    pub fn add(a: f64, b: f64) -> (f64, f64) {
+        let s = a + b;
+        let bb = s - a;
+        let err = (a - (s - bb)) + (b - bb);
+        step(s, err < 0.0, err > 0.0)
+    }
+    /// a · b.
+    #[inline(always)]
+    pub fn mul(a: f64, b: f64) -> (f64, f64) {
+        let p = a * b;
+        let r = a.mul_add(b, -p);
+        let tiny = p.abs() < TINY && a != 0.0 && b != 0.0;
+        step(p, r < 0.0 || tiny, r > 0.0 || tiny)
+    }
+    /// a / b, for b ≠ 0.
+    #[inline(always)]
+    pub fn div(a: f64, b: f64) -> (f64, f64) {
+        let q = a / b;
+        // a = q·b + r: the exact quotient is q + r/b, above q where r and b share a sign
+        let r = (-q).mul_add(b, a);
+        let nonzero = r < 0.0 || r > 0.0;
+        let above = nonzero && ((r > 0.0) == (b > 0.0));
+        let tiny = a != 0.0
+            && (q.abs() < TINY || a.abs() < TINY || b.abs() < TINY || b.abs() > 1.0 / TINY);
+        step(q, (nonzero && !above) || tiny, above || tiny)
+    }
+    /// √a, for a ≥ 0.
+    #[inline(always)]
+    pub fn sqrt(a: f64) -> (f64, f64) {
+        let s = a.sqrt();
+        let r = (-s).mul_add(s, a);
+        let tiny = a > 0.0 && a < TINY;
+        step(s, r < 0.0 || tiny, r > 0.0 || tiny)
+    }
+}
+
+/// The branch-free core of interval arithmetic on (lo, hi) pairs, every end rounded outward by
+/// `dir`: what Envelope and Interval both build on.
+mod pair {
+    use super::{dir, select};
+    pub type I = (f64, f64);
+
+    /// The smaller, with no NaN handling (a NaN is caught where it matters, by its caller).
+    #[inline(always)]
+    pub fn mn(a: f64, b: f64) -> f64 {
+        select(a < b, a, b)
+    }
+    #[inline(always)]
+    pub fn mx(a: f64, b: f64) -> f64 {
+        select(a > b, a, b)
+    }
+    #[inline(always)]
+    pub fn add(a: I, b: I) -> I {
+        (dir::add(a.0, b.0).0, dir::add(a.1, b.1).1)
+    }
+    #[inline(always)]
+    pub fn neg(a: I) -> I {
+        (-a.1, -a.0)
+    }
+    /// The product of two intervals: the extremes lie at the four corners.
+    #[inline(always)]
+    pub fn mul(a: I, b: I) -> I {
+        let p = [
+            dir::mul(a.0, b.0),
+            dir::mul(a.0, b.1),
+            dir::mul(a.1, b.0),
+            dir::mul(a.1, b.1),
+        ];
+        (
+            mn(mn(p[0].0, p[1].0), mn(p[2].0, p[3].0)),
+            mx(mx(p[0].1, p[1].1), mx(p[2].1, p[3].1)),
+        )
+    }
+    /// The quotient, for a divisor that excludes 0: x/y rises with x, and with y it falls where
+    /// x > 0 and rises where x < 0, so each extreme is one corner. y < 0 is x/y = (−x)/(−y).
+    #[inline(always)]
+    pub fn div(a: I, b: I) -> I {
+        let flip = b.1 < 0.0;
+        let (xl, xh) = (select(flip, -a.1, a.0), select(flip, -a.0, a.1));
+        let (yl, yh) = (select(flip, -b.1, b.0), select(flip, -b.0, b.1));
+        (
+            dir::div(xl, select(xl >= 0.0, yh, yl)).0,
+            dir::div(xh, select(xh >= 0.0, yl, yh)).1,
+        )
+    }
+    /// |x|: itself, its negation, or [0, max] where it holds 0.
+    #[inline(always)]
+    pub fn abs(a: I) -> I {
+        let (pos, neg) = (a.0 >= 0.0, a.1 <= 0.0);
+        (
+            select(pos, a.0, select(neg, -a.1, 0.0)),
+            select(pos, a.1, select(neg, -a.0, mx(-a.0, a.1))),
+        )
+    }
+    /// √x of x ≥ 0 (the caller rules out x < 0).
+    #[inline(always)]
+    pub fn sqrt(a: I) -> I {
+        (mx(dir::sqrt(a.0).0, 0.0), dir::sqrt(a.1).1)
+    }
+    /// 1/√x of x > 0: falling, so [1/√hi, 1/√lo].
+    #[inline(always)]
+    pub fn inverse_sqrt(a: I) -> I {
+        (
+            dir::div(1.0, dir::sqrt(a.1).1).0,
+            dir::div(1.0, dir::sqrt(a.0).0).1,
+        )
+    }
+}
+
 /// Exact-real interval operations on (lo, hi), computed in f64 and rounded outward (by one f64 ULP
 /// where the rounding erred inward, or libm's allowance), so the returned interval contains the
 /// exact result. Returns an indeterminate interval where
@@ -397,101 +549,27 @@ mod iv {
     pub fn indet(a: I) -> bool {
         !(a.0.is_finite() && a.1.is_finite())
     }
-    /// Whether s = fl(a + b) is exact: with |x| ≥ |y| the error of the sum is y − fl(s − x)
-    /// exactly (Dekker's Fast2Sum), so s is exact where fl(s − x) = y.
-    fn sum_is_exact(a: f64, b: f64, s: f64) -> bool {
-        let (x, y) = if a.abs() >= b.abs() { (a, b) } else { (b, a) };
-        s - x == y
-    }
-    /// Sums are rounded outward only where they were inexact: an exact integer sum stays exact,
-    /// which a loop counter compared with its bound needs. (For products, Dekker's TwoProduct
-    /// made the interval interpretation three times slower: `mul` counts bits instead.)
-    pub fn add(a: I, b: I) -> I {
-        let (l, h) = (a.0 + b.0, a.1 + b.1);
-        if l.is_nan() || h.is_nan() {
-            return INDET;
-        }
-        (
-            if sum_is_exact(a.0, b.0, l) {
-                l
-            } else {
-                next_down(l)
-            },
-            if sum_is_exact(a.1, b.1, h) {
-                h
-            } else {
-                next_up(h)
-            },
-        )
-    }
-    pub fn sub(a: I, b: I) -> I {
-        add(a, neg(b))
-    }
-    /// Significant bits of x's significand (0 for zero): a product of significands with 53
-    /// bits or fewer between them is exact.
-    fn significant_bits(x: f64) -> u32 {
-        if x == 0.0 {
-            return 0;
-        }
-        let m = (x.to_bits() & ((1 << 52) - 1)) | (1 << 52);
-        53 - m.trailing_zeros()
-    }
-    /// Whether x·y is exact: few enough significant bits, and a normal (or zero) result.
-    fn product_is_exact(x: f64, y: f64) -> bool {
-        let p = (x * y).abs();
-        (p == 0.0 || (f64::MIN_POSITIVE..INF).contains(&p))
-            && x.is_finite()
-            && y.is_finite()
-            && (x == 0.0 || x.abs() >= f64::MIN_POSITIVE)
-            && (y == 0.0 || y.abs() >= f64::MIN_POSITIVE)
-            && significant_bits(x) + significant_bits(y) <= 53
-    }
-    /// Products are rounded outward unless every corner product is exact by its bit count (a
-    /// product of f32 values always is, and x·x of 1 stays 1, which 1 − x² at x = 1 needs).
-    pub fn mul(a: I, b: I) -> I {
-        let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
-        let lo = p.iter().cloned().fold(INF, f64::min);
-        let hi = p.iter().cloned().fold(-INF, f64::max);
-        let exact = product_is_exact(a.0, b.0)
-            && product_is_exact(a.0, b.1)
-            && product_is_exact(a.1, b.0)
-            && product_is_exact(a.1, b.1);
-        if exact && !lo.is_nan() && !hi.is_nan() {
-            (lo, hi)
-        } else {
-            out(lo, hi)
-        }
-    }
-    /// Division; indeterminate when the divisor may be 0.
-    pub fn div(a: I, b: I) -> I {
-        if b.0 <= 0.0 && b.1 >= 0.0 {
-            return INDET;
-        }
-        let p = [a.0 / b.0, a.0 / b.1, a.1 / b.0, a.1 / b.1];
-        let lo = p.iter().cloned().fold(INF, f64::min);
-        let hi = p.iter().cloned().fold(-INF, f64::max);
-        out(lo, hi)
-    }
-    pub fn neg(a: I) -> I {
-        (-a.1, -a.0)
-    }
-    pub fn abs(a: I) -> I {
-        if a.0 >= 0.0 {
-            a
-        } else if a.1 <= 0.0 {
-            neg(a)
-        } else {
-            (0.0, (-a.0).max(a.1))
-        }
-    }
+    #[inline(always)]
     pub fn min(a: I, b: I) -> I {
         (a.0.min(b.0), a.1.min(b.1))
     }
+    #[inline(always)]
     pub fn max(a: I, b: I) -> I {
         (a.0.max(b.0), a.1.max(b.1))
     }
+    #[inline(always)]
     pub fn hull(a: I, b: I) -> I {
         (a.0.min(b.0), a.1.max(b.1))
+    }
+    /// `a` where the condition holds, `b` where not, their hull where it may go either way.
+    #[inline(always)]
+    pub fn choose(c: Tri, a: I, b: I) -> I {
+        let h = hull(a, b);
+        let (t, f) = (c == Tri::True, c == Tri::False);
+        (
+            super::select(t, a.0, super::select(f, b.0, h.0)),
+            super::select(t, a.1, super::select(f, b.1, h.1)),
+        )
     }
     /// A monotone increasing function.
     pub fn inc(a: I, f: impl Fn(f64) -> f64) -> I {
@@ -500,14 +578,6 @@ mod iv {
     /// A monotone decreasing function.
     pub fn dec(a: I, f: impl Fn(f64) -> f64) -> I {
         out_k(f(a.1), f(a.0))
-    }
-    /// sqrt; indeterminate when the argument may be negative.
-    pub fn sqrt(a: I) -> I {
-        if a.0 < 0.0 {
-            return INDET;
-        }
-        let (l, h) = out(a.0.sqrt(), a.1.sqrt());
-        (l.max(0.0), h)
     }
     /// sin or cos over an interval: the endpoint values, widened to ±1 where an extremum lies inside.
     /// `phase` is 0 for cos, π/2 for sin (sin x = cos(x − π/2)).
@@ -571,32 +641,20 @@ mod iv {
         let hi = c.iter().cloned().fold(-INF, f64::max);
         out_k(lo, hi)
     }
+    #[inline(always)]
     pub fn lt(a: I, b: I) -> Tri {
-        if a.1 < b.0 {
-            Tri::True
-        } else if a.0 >= b.1 {
-            Tri::False
-        } else {
-            Tri::Both
-        }
+        Tri::of(a.1 < b.0, a.0 >= b.1)
     }
+    #[inline(always)]
     pub fn le(a: I, b: I) -> Tri {
-        if a.1 <= b.0 {
-            Tri::True
-        } else if a.0 > b.1 {
-            Tri::False
-        } else {
-            Tri::Both
-        }
+        Tri::of(a.1 <= b.0, a.0 > b.1)
     }
+    #[inline(always)]
     pub fn eq(a: I, b: I) -> Tri {
-        if a.0 == a.1 && b.0 == b.1 && a.0 == b.0 {
-            Tri::True
-        } else if a.1 < b.0 || b.1 < a.0 {
-            Tri::False
-        } else {
-            Tri::Both
-        }
+        Tri::of(
+            a.0 == a.1 && b.0 == b.1 && a.0 == b.0,
+            a.1 < b.0 || b.1 < a.0,
+        )
     }
     pub fn floor_like(a: I, f: impl Fn(f64) -> f64) -> I {
         (f(a.0), f(a.1))
@@ -609,16 +667,12 @@ mod iv {
 /// binade of x (the larger spacing at a power of two, which is the conservative choice), and the
 /// smallest normal spacing below 2⁻¹²⁶.
 pub fn ulp_f32(x: f64) -> f64 {
-    let a = x.abs();
-    if a < f32::MIN_POSITIVE as f64 {
-        return (f32::MIN_POSITIVE as f64) * f32::EPSILON as f64;
-    }
-    if !a.is_finite() {
-        return INF;
-    }
-    // 2^(e − 23) for a in [2^e, 2^(e+1)), read off the f64 exponent field.
-    let e = ((a.to_bits() >> 52) & 0x7ff) as i64 - 1023;
-    f64::from_bits(((e - 23 + 1023) as u64) << 52)
+    // 2^(e − 23) for |x| in [2^e, 2^(e+1)), e read off the f64 exponent field and held at ≥ −126;
+    // no branch, so that a column of them is SIMD code.
+    let biased = ((x.to_bits() >> 52) & 0x7ff) as i64;
+    let e = biased.max(1023 - 126);
+    let u = f64::from_bits(((e - 23) as u64) << 52);
+    select(biased == 0x7ff, INF, u)
 }
 
 /// Whether x is 0 or a value with at most 12 significant bits (an integer up to 4096 times a
@@ -662,11 +716,27 @@ impl Interval {
     pub fn new(lo: f64, hi: f64) -> Self {
         Interval { lo, hi }
     }
+    #[inline(always)]
     fn of(i: iv::I) -> Self {
         Interval { lo: i.0, hi: i.1 }
     }
+    #[inline(always)]
     fn i(self) -> iv::I {
         (self.lo, self.hi)
+    }
+    /// Without a bound: an infinite or NaN end.
+    #[inline(always)]
+    fn unbounded(self) -> bool {
+        !(self.lo > -INF && self.hi < INF)
+    }
+    /// `self`, or the indeterminate interval where `bad`: one select per end, no branch.
+    #[inline(always)]
+    fn unless(self, bad: bool) -> Self {
+        Interval::new(select(bad, -INF, self.lo), select(bad, INF, self.hi))
+    }
+    #[inline(always)]
+    fn bin(self, o: Self, f: fn(iv::I, iv::I) -> iv::I) -> Self {
+        Interval::of(f(self.i(), o.i())).unless(self.unbounded() | o.unbounded())
     }
 }
 
@@ -690,193 +760,147 @@ enum Acc {
     Abs(f64),
 }
 
+/// The smallest normal f32, below which WGSL lets a value be flushed to zero.
+const F32_TINY: f64 = f32::MIN_POSITIVE as f64;
+
 impl Envelope {
     pub fn new(lo: f64, hi: f64) -> Self {
         Envelope { lo, hi }
     }
+    #[inline(always)]
     fn i(self) -> iv::I {
         (self.lo, self.hi)
     }
     pub const INDETERMINATE: Envelope = Envelope { lo: -INF, hi: INF };
 
-    /// Round an exact result interval to the f32 results WGSL allows.
+    /// The indeterminate envelope: the only one with an infinite (or NaN) end.
+    #[inline(always)]
+    fn unbounded(self) -> bool {
+        !(self.lo > -INF && self.hi < INF)
+    }
+    /// `self`, or INDETERMINATE where `bad`: one select per end, no branch.
+    #[inline(always)]
+    fn unless(self, bad: bool) -> Self {
+        Envelope::new(select(bad, -INF, self.lo), select(bad, INF, self.hi))
+    }
+
+    /// Round an exact result interval to the f32 results WGSL allows. No branch: every case is
+    /// a select, so that a column of them is SIMD code.
+    #[inline(always)]
     fn round(i: iv::I, acc: Acc) -> Self {
-        if iv::indet(i) {
-            return Self::INDETERMINATE;
-        }
-        let (mut lo, mut hi) = i;
-        match acc {
-            Acc::Exact => {}
-            Acc::Ulp(k) => {
-                lo -= k * ulp_f32(lo);
-                hi += k * ulp_f32(hi);
-            }
-            Acc::Abs(e) => {
-                lo -= e;
-                hi += e;
-            }
-        }
-        let (mut lo, mut hi) = (f32_down(lo), f32_up(hi));
-        // Overflow: WGSL lets an implementation assume none happens, so the result is unbounded.
-        if lo < -(f32::MAX as f64) || hi > f32::MAX as f64 {
-            return Self::INDETERMINATE;
-        }
+        let (lo, hi) = match acc {
+            Acc::Exact => i,
+            Acc::Ulp(k) => (
+                dir::add(i.0, -k * ulp_f32(i.0)).0,
+                dir::add(i.1, k * ulp_f32(i.1)).1,
+            ),
+            Acc::Abs(e) => (dir::add(i.0, -e).0, dir::add(i.1, e).1),
+        };
+        let (lo, hi) = (f32_down(lo), f32_up(hi));
+        // Overflow: WGSL lets an implementation assume none happens, so the result is unbounded
+        // (as is a NaN, which fails both comparisons).
+        let overflow = !(lo >= -(f32::MAX as f64) && hi <= f32::MAX as f64);
         // Subnormal results may be flushed to zero.
-        let tiny = f32::MIN_POSITIVE as f64;
-        if lo > 0.0 && lo < tiny {
-            lo = 0.0;
-        }
-        if hi < 0.0 && hi > -tiny {
-            hi = 0.0;
-        }
-        Envelope { lo, hi }
+        let lo = select(lo > 0.0 && lo < F32_TINY, 0.0, lo);
+        let hi = select(hi < 0.0 && hi > -F32_TINY, 0.0, hi);
+        Envelope { lo, hi }.unless(overflow)
     }
     /// Subnormal inputs may be flushed to zero too.
+    #[inline(always)]
     fn ftz(self) -> iv::I {
-        let tiny = f32::MIN_POSITIVE as f64;
-        let (mut lo, mut hi) = (self.lo, self.hi);
-        if lo > -tiny && lo < tiny {
-            lo = lo.min(0.0);
-        }
-        if hi > -tiny && hi < tiny {
-            hi = hi.max(0.0);
-        }
-        (lo, hi)
+        (
+            select(self.lo > 0.0 && self.lo < F32_TINY, 0.0, self.lo),
+            select(self.hi < 0.0 && self.hi > -F32_TINY, 0.0, self.hi),
+        )
     }
+    #[inline(always)]
     fn max_abs(self) -> f64 {
-        self.lo.abs().max(self.hi.abs())
+        pair::mx(self.lo.abs(), self.hi.abs())
+    }
+    /// The nearest and farthest magnitudes of the flushed interval (0 nearest where it holds 0).
+    #[inline(always)]
+    fn magnitudes(self) -> (f64, f64) {
+        let (l, h) = self.ftz();
+        let near = select(l <= 0.0 && h >= 0.0, 0.0, pair::mn(l.abs(), h.abs()));
+        (near, self.max_abs())
+    }
+    /// A binary operation on the flushed exact values, correctly rounded.
+    #[inline(always)]
+    fn bin(self, o: Self, f: fn(iv::I, iv::I) -> iv::I) -> Self {
+        Self::round(f(self.ftz(), o.ftz()), Acc::Exact).unless(self.unbounded() | o.unbounded())
     }
 }
 
 // ---------------------------------------------------------------- operators
 
+/// Exact f64 bounds of × on f32 values, for the envelope: a product of two f32 values is exact in
+/// f64 (24 + 24 significand bits < 53), so four plain products are the corners. (+ and − are
+/// exact after TwoSum, `pair::add`, so a result on the f32 grid is not pushed one f32 ULP out for
+/// nothing.)
+#[inline(always)]
+fn f32_product(a: iv::I, b: iv::I) -> iv::I {
+    let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
+    (
+        pair::mn(pair::mn(p[0], p[1]), pair::mn(p[2], p[3])),
+        pair::mx(pair::mx(p[0], p[1]), pair::mx(p[2], p[3])),
+    )
+}
+
 macro_rules! interval_ops {
-    ($t:ident, $bin:ident) => {
+    ($t:ident, $add:expr, $mul:expr) => {
         impl Add for $t {
             type Output = $t;
+            #[inline(always)]
             fn add(self, o: $t) -> $t {
-                $bin(self, o, iv::add)
+                self.bin(o, $add)
             }
         }
         impl Sub for $t {
             type Output = $t;
+            #[inline(always)]
             fn sub(self, o: $t) -> $t {
-                $bin(self, o, iv::sub)
+                self.bin(-o, $add)
             }
         }
         impl Mul for $t {
             type Output = $t;
+            #[inline(always)]
             fn mul(self, o: $t) -> $t {
-                $bin(self, o, iv::mul)
+                self.bin(o, $mul)
             }
         }
         impl Neg for $t {
             type Output = $t;
+            #[inline(always)]
             fn neg(self) -> $t {
-                let (lo, hi) = iv::neg((self.lo, self.hi));
+                let (lo, hi) = pair::neg((self.lo, self.hi));
                 $t { lo, hi }
             }
         }
     };
 }
 
-fn tight_bin(a: Interval, b: Interval, f: fn(iv::I, iv::I) -> iv::I) -> Interval {
-    if iv::indet(a.i()) || iv::indet(b.i()) {
-        return Interval::of(iv::INDET);
-    }
-    Interval::of(f(a.i(), b.i()))
-}
-fn env_bin(a: Envelope, b: Envelope, f: fn(iv::I, iv::I) -> iv::I) -> Envelope {
-    if iv::indet(a.i()) || iv::indet(b.i()) {
-        return Envelope::INDETERMINATE;
-    }
-    Envelope::round(f(a.ftz(), b.ftz()), Acc::Exact)
-}
-
-/// Exact f64 bounds of +, − and × on f32 values, for the envelope: a product of two f32 values is
-/// exact in f64 (24 + 24 significand bits < 53), and a sum is exact after Knuth's TwoSum
-/// correction, so a result on the f32 grid is not pushed one f32 ULP out for nothing.
-mod exact {
-    use super::iv::I;
-
-    /// The largest f64 ≤ a + b and the smallest ≥ it: Knuth's TwoSum gives the rounding error
-    /// of s = fl(a + b) exactly, and its sign says which way s erred.
-    #[inline(always)]
-    pub fn sum(a: f64, b: f64) -> (f64, f64) {
-        let s = a + b;
-        let bb = s - a;
-        let err = (a - (s - bb)) + (b - bb);
-        // err is NaN where s is infinite or NaN: s stays as it is
-        (
-            super::select(err < 0.0, super::next_down(s), s),
-            super::select(err > 0.0, super::next_up(s), s),
-        )
-    }
-    pub fn add(a: I, b: I) -> I {
-        (sum(a.0, b.0).0, sum(a.1, b.1).1)
-    }
-    pub fn sub(a: I, b: I) -> I {
-        (sum(a.0, -b.1).0, sum(a.1, -b.0).1)
-    }
-    pub fn mul(a: I, b: I) -> I {
-        let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
-        let lo = p.iter().cloned().fold(f64::INFINITY, f64::min);
-        let hi = p.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        (lo, hi)
-    }
-}
-
-interval_ops!(Interval, tight_bin);
-
-impl Add for Envelope {
-    type Output = Envelope;
-    fn add(self, o: Envelope) -> Envelope {
-        env_bin(self, o, exact::add)
-    }
-}
-impl Sub for Envelope {
-    type Output = Envelope;
-    fn sub(self, o: Envelope) -> Envelope {
-        env_bin(self, o, exact::sub)
-    }
-}
-impl Mul for Envelope {
-    type Output = Envelope;
-    fn mul(self, o: Envelope) -> Envelope {
-        env_bin(self, o, exact::mul)
-    }
-}
-impl Neg for Envelope {
-    type Output = Envelope;
-    fn neg(self) -> Envelope {
-        Envelope::new(-self.hi, -self.lo)
-    }
-}
+interval_ops!(Interval, pair::add, pair::mul);
+interval_ops!(Envelope, pair::add, f32_product);
 
 impl Div for Interval {
     type Output = Interval;
+    /// Indeterminate where the divisor may be 0.
+    #[inline(always)]
     fn div(self, o: Interval) -> Interval {
-        tight_bin(self, o, iv::div)
+        let zero = o.lo <= 0.0 && o.hi >= 0.0;
+        Interval::of(pair::div(self.i(), o.i())).unless(zero | self.unbounded() | o.unbounded())
     }
 }
 impl Div for Envelope {
     type Output = Envelope;
     /// 2.5 ULP for |y| in [2⁻¹²⁶, 2¹²⁶]; no bound outside.
+    #[inline(always)]
     fn div(self, o: Envelope) -> Envelope {
-        if iv::indet(self.i()) || iv::indet(o.i()) {
-            return Envelope::INDETERMINATE;
-        }
-        let (bl, bh) = o.ftz();
-        let (small, big) = (2f64.powi(-126), 2f64.powi(126));
-        let mag_lo = if bl <= 0.0 && bh >= 0.0 {
-            0.0
-        } else {
-            bl.abs().min(bh.abs())
-        };
-        if mag_lo < small || o.max_abs() > big {
-            return Envelope::INDETERMINATE;
-        }
-        Envelope::round(iv::div(self.ftz(), (bl, bh)), Acc::Ulp(2.5))
+        let (near, far) = o.magnitudes();
+        let unbounded = near < F32_TINY || far > 2f64.powi(126);
+        Envelope::round(pair::div(self.ftz(), o.ftz()), Acc::Ulp(2.5))
+            .unless(unbounded | self.unbounded() | o.unbounded())
     }
 }
 
@@ -884,11 +908,13 @@ impl Div for Envelope {
 
 impl Real for Interval {
     const NAME: &'static str = "interval";
+    #[inline(always)]
     fn from_f32(x: f32) -> Self {
         Interval::new(x as f64, x as f64)
     }
     /// A constant with a short significand (1, 0.5, 5, 50) is exact; any other (π, 0.16) is only
     /// known to f64 precision and widened by one f64 ULP each way.
+    #[inline(always)]
     fn c(x: f64) -> Self {
         if short_significand(x) {
             Interval::new(x, x)
@@ -911,28 +937,27 @@ impl Real for Interval {
     fn nan() -> Self {
         Interval::of(iv::INDET)
     }
+    #[inline(always)]
     fn sum_of_squares(x: &[Self]) -> Self {
         let d = Self::dot(x, x);
-        Interval::new(d.lo.max(0.0), d.hi)
+        Interval::new(pair::mx(d.lo, 0.0), d.hi).unless(d.unbounded())
     }
     /// The square of one value: at least 0 where the interval holds 0, which the product of two
     /// independent intervals is not.
+    #[inline(always)]
     fn sqr(self) -> Self {
         let p = self * self;
-        if self.lo <= 0.0 && self.hi >= 0.0 {
-            Interval::new(0.0, p.hi)
-        } else {
-            p
-        }
+        Interval::new(select(self.lo <= 0.0 && self.hi >= 0.0, 0.0, p.lo), p.hi)
     }
+    /// Indeterminate where the argument may be negative.
+    #[inline(always)]
     fn sqrt(self) -> Self {
-        Interval::of(iv::sqrt(self.i()))
+        Interval::of(pair::sqrt(self.i())).unless(!(self.lo >= 0.0) | self.unbounded())
     }
+    /// Indeterminate where the argument may be ≤ 0.
+    #[inline(always)]
     fn inverse_sqrt(self) -> Self {
-        if self.lo <= 0.0 {
-            return Interval::of(iv::INDET);
-        }
-        Interval::of(iv::dec(self.i(), |x| 1.0 / x.sqrt()))
+        Interval::of(pair::inverse_sqrt(self.i())).unless(!(self.lo > 0.0) | self.unbounded())
     }
     fn exp(self) -> Self {
         Interval::of(iv::inc(self.i(), f64::exp))
@@ -979,12 +1004,15 @@ impl Real for Interval {
     fn atan2(self, x: Self) -> Self {
         Interval::of(iv::atan2(self.i(), x.i()))
     }
+    #[inline(always)]
     fn abs(self) -> Self {
-        Interval::of(iv::abs(self.i()))
+        Interval::of(pair::abs(self.i()))
     }
+    #[inline(always)]
     fn min(self, o: Self) -> Self {
         Interval::of(iv::min(self.i(), o.i()))
     }
+    #[inline(always)]
     fn max(self, o: Self) -> Self {
         Interval::of(iv::max(self.i(), o.i()))
     }
@@ -1000,17 +1028,25 @@ impl Real for Interval {
     fn trunc(self) -> Self {
         Interval::of(iv::floor_like(self.i(), f64::trunc))
     }
+    #[inline(always)]
     fn lt(self, o: Self) -> Tri {
         iv::lt(self.i(), o.i())
     }
+    #[inline(always)]
     fn le(self, o: Self) -> Tri {
         iv::le(self.i(), o.i())
     }
+    #[inline(always)]
     fn eq(self, o: Self) -> Tri {
         iv::eq(self.i(), o.i())
     }
+    #[inline(always)]
     fn hull(self, o: Self) -> Self {
         Interval::of(iv::hull(self.i(), o.i()))
+    }
+    #[inline(always)]
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        Interval::of(iv::choose(c, a.i(), b.i()))
     }
     fn lo(self) -> f64 {
         self.lo
@@ -1037,9 +1073,11 @@ impl Envelope {
 
 impl Real for Envelope {
     const NAME: &'static str = "envelope";
+    #[inline(always)]
     fn from_f32(x: f32) -> Self {
         Envelope::new(x as f64, x as f64)
     }
+    #[inline(always)]
     fn c(x: f64) -> Self {
         Envelope::new(f32_down(x), f32_up(x))
     }
@@ -1052,29 +1090,21 @@ impl Real for Envelope {
     /// Inherited from 1.0 / inverseSqrt(x). At x = 0 the inheritance has no bound
     /// (inverseSqrt(0) = ∞); pbrcheck takes sqrt(0) = 0 there, as IEEE 754 and every known
     /// Vulkan driver return, and keeps the lower end of the interval at 0.
+    #[inline(always)]
     fn sqrt(self) -> Self {
-        if iv::indet(self.i()) || self.lo < 0.0 {
-            return Self::INDETERMINATE;
-        }
         let (l, h) = self.ftz();
-        if h == 0.0 {
-            return Envelope::new(0.0, 0.0);
-        }
-        let pos = Envelope::new(l.max(f32::MIN_POSITIVE as f64), h);
+        let pos = Envelope::new(pair::mx(l, F32_TINY), pair::mx(h, F32_TINY));
         let r = Envelope::from_f32(1.0) / pos.inverse_sqrt();
-        if l == 0.0 {
-            Envelope::new(0.0, r.hi)
-        } else {
-            r
-        }
+        let r = Envelope::new(select(l == 0.0, 0.0, r.lo), r.hi);
+        let r = Envelope::new(select(h == 0.0, 0.0, r.lo), select(h == 0.0, 0.0, r.hi));
+        r.unless(self.unbounded() | (self.lo < 0.0))
     }
     /// 2 ULP; no bound for x ≤ 0.
+    #[inline(always)]
     fn inverse_sqrt(self) -> Self {
         let (l, _) = self.ftz();
-        if l <= 0.0 {
-            return Self::INDETERMINATE;
-        }
-        self.unary(Acc::Ulp(2.0), |i| iv::dec(i, |x| 1.0 / x.sqrt()))
+        Self::round(pair::inverse_sqrt(self.ftz()), Acc::Ulp(2.0))
+            .unless(self.unbounded() | !(l > 0.0))
     }
     /// 3 + 2·|x| ULP.
     fn exp(self) -> Self {
@@ -1143,14 +1173,17 @@ impl Real for Envelope {
         }
         Self::round(iv::atan2(self.ftz(), (xl, xh)), Acc::Ulp(4096.0))
     }
+    #[inline(always)]
     fn abs(self) -> Self {
-        self.unary(Acc::Exact, iv::abs)
+        Self::round(pair::abs(self.ftz()), Acc::Exact).unless(self.unbounded())
     }
+    #[inline(always)]
     fn min(self, o: Self) -> Self {
-        env_bin(self, o, iv::min)
+        self.bin(o, iv::min)
     }
+    #[inline(always)]
     fn max(self, o: Self) -> Self {
-        env_bin(self, o, iv::max)
+        self.bin(o, iv::max)
     }
     fn floor(self) -> Self {
         self.unary(Acc::Exact, |i| iv::floor_like(i, f64::floor))
@@ -1164,114 +1197,91 @@ impl Real for Envelope {
     fn trunc(self) -> Self {
         self.unary(Acc::Exact, |i| iv::floor_like(i, f64::trunc))
     }
+    #[inline(always)]
     fn sum_of_squares(x: &[Self]) -> Self {
         let d = Self::dot(x, x);
-        if d.indeterminate() {
-            return d;
-        }
-        Envelope::new(d.lo.max(0.0), d.hi)
+        Envelope::new(pair::mx(d.lo, 0.0), d.hi).unless(d.unbounded())
     }
     /// Inherited from the sum of x[i]·y[i], in an order the implementation chooses and possibly
     /// fused: the exact sum, widened by the classic bound n·u·Σ|x[i]·y[i]| (Higham, "Accuracy and
     /// Stability of Numerical Algorithms", eq. 3.5) with u = 2⁻²⁴ ≤ ulp(S)/2 — we allow (n + 1)
     /// ULPs of S = Σ|x[i]·y[i]|, which covers every order of evaluation.
+    #[inline(always)]
     fn dot(x: &[Self], y: &[Self]) -> Self {
         let mut s = (0.0, 0.0);
         let mut mag = 0.0f64;
+        let mut unbounded = false;
         for (a, b) in x.iter().zip(y) {
-            if iv::indet(a.i()) || iv::indet(b.i()) {
-                return Self::INDETERMINATE;
-            }
-            let p = exact::mul(a.ftz(), b.ftz());
-            mag += p.0.abs().max(p.1.abs());
-            s = iv::add(s, p);
-        }
-        // All products exactly 0: so is every partial sum, in any order.
-        if mag == 0.0 {
-            return Envelope::new(0.0, 0.0);
+            unbounded |= a.unbounded() | b.unbounded();
+            let p = f32_product(a.ftz(), b.ftz());
+            mag += pair::mx(p.0.abs(), p.1.abs());
+            s = pair::add(s, p);
         }
         let w = (x.len() as f64 + 1.0) * ulp_f32(mag);
-        Self::round((s.0 - w, s.1 + w), Acc::Exact)
+        let e = Self::round((dir::add(s.0, -w).0, dir::add(s.1, w).1), Acc::Exact);
+        // All products exactly 0: so is every partial sum, in any order.
+        let zero = mag == 0.0;
+        Envelope::new(select(zero, 0.0, e.lo), select(zero, 0.0, e.hi)).unless(unbounded)
     }
-    /// Any order of n − 1 correctly rounded additions is within (n − 1)·u·Σ|tᵢ| of the exact sum
-    /// (u = 2⁻²⁴, every partial sum is at most Σ|tᵢ|; Higham eq. 4.4), plus 2⁻¹²⁶ per operation
-    /// for a partial sum flushed to zero.
-    fn reassociated_sum(terms: &[Self], negate: &[bool]) -> Option<Self> {
-        let mut s = (0.0, 0.0);
-        let mut mag = 0.0;
+    /// For every lane i: the value of the chain of additions over `terms[j][i]` in any order an
+    /// implementation may choose (terms negated where `negate` says). Any order of n − 1 correctly
+    /// rounded additions is within (n − 1)·u·Σ|tᵢ| of the exact sum (u = 2⁻²⁴, every partial sum is
+    /// at most Σ|tᵢ|; Higham eq. 4.4), plus 2⁻¹²⁶ per operation for a partial sum flushed to zero.
+    fn reassociated_sum(terms: &[&[Self]], negate: &[bool]) -> Option<Vec<Self>> {
+        let n = terms[0].len();
+        let (mut s, mut magnitude) = (vec![(0.0, 0.0); n], vec![0.0; n]);
         for (t, &neg) in terms.iter().zip(negate) {
-            if iv::indet(t.i()) {
-                return Some(Self::INDETERMINATE);
-            }
-            let x = if neg { iv::neg(t.ftz()) } else { t.ftz() };
-            mag += t.max_abs();
-            s = iv::add(s, x);
-        }
-        if mag == 0.0 {
-            return Some(Envelope::new(0.0, 0.0));
-        }
-        let ops = (terms.len() - 1) as f64;
-        let w = ops * (mag * 2f64.powi(-24) + 2f64.powi(-126));
-        Some(Self::round((s.0 - w, s.1 + w), Acc::Exact))
-    }
-    /// Any order of m correctly rounded multiplications and d divisions (2.5 ULP ≤ 5u relative
-    /// each) is within a relative (1 + u)ᵐ (1 + 5u)ᵈ − 1 of the exact product. A partial product
-    /// that may fall below 2⁻¹²⁶ may be flushed to zero; one that may exceed f32's range has no bound.
-    fn reassociated_product(factors: &[Self], inverse: &[bool]) -> Option<Self> {
-        let u = 2f64.powi(-24);
-        let mut p = (1.0, 1.0);
-        let (mut smallest, mut largest) = (1.0f64, 1.0f64);
-        let (mut m, mut d) = (0i32, 0i32);
-        for (k, (f, &inv)) in factors.iter().zip(inverse).enumerate() {
-            if iv::indet(f.i()) {
-                return Some(Self::INDETERMINATE);
-            }
-            let x = f.ftz();
-            let (min_abs, max_abs) = if x.0 <= 0.0 && x.1 >= 0.0 {
-                (0.0, f.max_abs())
+            s = if neg {
+                chain_sub(&s, t)
             } else {
-                (x.0.abs().min(x.1.abs()), f.max_abs())
+                chain_add(&s, t)
             };
-            if inv {
-                if min_abs < 2f64.powi(-126) || max_abs > 2f64.powi(126) {
-                    return Some(Self::INDETERMINATE);
-                }
-                p = iv::div(p, x);
-                smallest *= (1.0 / max_abs).min(1.0);
-                largest *= (1.0 / min_abs).max(1.0);
-                d += 1;
-            } else {
-                p = iv::mul(p, x);
-                smallest *= min_abs.min(1.0);
-                largest *= max_abs.max(1.0);
-                if k > 0 {
-                    m += 1;
-                }
-            }
+            magnitude = chain_magnitude(&magnitude, t);
         }
-        if largest > f32::MAX as f64 {
-            return Some(Self::INDETERMINATE);
-        }
-        let rho = (1.0 + u).powi(m) * (1.0 + 5.0 * u).powi(d) - 1.0 + 2f64.powi(-50);
-        let mag = p.0.abs().max(p.1.abs());
-        let (mut lo, mut hi) = (p.0 - rho * mag, p.1 + rho * mag);
-        if smallest < 2f64.powi(-126) {
-            lo = lo.min(0.0);
-            hi = hi.max(0.0);
-        }
-        Some(Self::round((lo, hi), Acc::Exact))
+        Some(sum_chain_end(&s, &magnitude, (terms.len() - 1) as f64))
     }
+    /// The same for a chain of multiplications and divisions (`inverse` marks divisors). Any
+    /// order of m correctly rounded multiplications and d divisions (2.5 ULP ≤ 5u relative each)
+    /// is within a relative (1 + u)ᵐ (1 + 5u)ᵈ − 1 of the exact product. A partial product that
+    /// may fall below 2⁻¹²⁶ may be flushed to zero; one that may exceed f32's range has no bound.
+    fn reassociated_product(factors: &[&[Self]], inverse: &[bool]) -> Option<Vec<Self>> {
+        let n = factors[0].len();
+        let (mut p, mut m) = (vec![(1.0, 1.0); n], vec![(1.0, 1.0); n]);
+        for (f, &inv) in factors.iter().zip(inverse) {
+            p = if inv {
+                chain_div(&p, f)
+            } else {
+                chain_mul(&p, f)
+            };
+            m = chain_magnitudes(&m, f, inv);
+        }
+        let u = 2f64.powi(-24);
+        let d = inverse.iter().filter(|&&i| i).count() as i32;
+        // the first factor is no multiplication
+        let m_ops = inverse.iter().skip(1).filter(|&&i| !i).count() as i32;
+        let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + 2f64.powi(-50);
+        Some(product_chain_end(&p, &m, rho))
+    }
+    #[inline(always)]
     fn lt(self, o: Self) -> Tri {
         iv::lt(self.i(), o.i())
     }
+    #[inline(always)]
     fn le(self, o: Self) -> Tri {
         iv::le(self.i(), o.i())
     }
+    #[inline(always)]
     fn eq(self, o: Self) -> Tri {
         iv::eq(self.i(), o.i())
     }
+    #[inline(always)]
     fn hull(self, o: Self) -> Self {
         let (lo, hi) = iv::hull(self.i(), o.i());
+        Envelope::new(lo, hi)
+    }
+    #[inline(always)]
+    fn select(c: Tri, a: Self, b: Self) -> Self {
+        let (lo, hi) = iv::choose(c, a.i(), b.i());
         Envelope::new(lo, hi)
     }
     fn lo(self) -> f64 {
@@ -1281,6 +1291,70 @@ impl Real for Envelope {
         self.hi
     }
 }
+
+// A reassociable chain is folded leaf by leaf over whole columns, in columns of pairs that SIMD
+// loops handle well: the exact sum's (or product's) interval, and the magnitudes that bound the
+// roundings. An unbounded leaf makes a magnitude infinite, which makes the end indeterminate.
+
+lanes::lane_op!(
+    fn chain_add(s: iv::I, t: Envelope) -> iv::I {
+        pair::add(s, t.ftz())
+    }
+);
+lanes::lane_op!(
+    fn chain_sub(s: iv::I, t: Envelope) -> iv::I {
+        pair::add(s, pair::neg(t.ftz()))
+    }
+);
+lanes::lane_op!(
+    /// Σ|tᵢ| so far.
+    fn chain_magnitude(m: f64, t: Envelope) -> f64 {
+        m + t.max_abs()
+    }
+);
+lanes::lane_op!(
+    fn sum_chain_end(s: iv::I, magnitude: f64; ops: f64) -> Envelope {
+        let w = ops * (magnitude * 2f64.powi(-24) + 2f64.powi(-126));
+        let e = Envelope::round((dir::add(s.0, -w).0, dir::add(s.1, w).1), Acc::Exact);
+        // all terms exactly 0: so is every partial sum, in any order
+        let zero = magnitude == 0.0;
+        Envelope::new(select(zero, 0.0, e.lo), select(zero, 0.0, e.hi))
+    }
+);
+lanes::lane_op!(
+    fn chain_mul(p: iv::I, f: Envelope) -> iv::I {
+        pair::mul(p, f.ftz())
+    }
+);
+lanes::lane_op!(
+    fn chain_div(p: iv::I, f: Envelope) -> iv::I {
+        pair::div(p, f.ftz())
+    }
+);
+lanes::lane_op!(
+    /// The least and the greatest magnitude a partial product may have, after one more factor
+    /// (or divisor); the greatest is ∞ where the factor leaves the product unbounded.
+    fn chain_magnitudes(m: iv::I, f: Envelope; inverse: bool) -> iv::I {
+        let (near, far) = f.magnitudes();
+        let bad_divisor = inverse & (near < F32_TINY || far > 2f64.powi(126));
+        let (small, large) = (
+            select(inverse, 1.0 / far, near),
+            select(inverse, 1.0 / near, far),
+        );
+        let largest = m.1 * pair::mx(large, 1.0);
+        (m.0 * pair::mn(small, 1.0), select(bad_divisor, INF, largest))
+    }
+);
+lanes::lane_op!(
+    fn product_chain_end(p: iv::I, m: iv::I; rho: f64) -> Envelope {
+        let mag = pair::mx(p.0.abs(), p.1.abs());
+        let (lo, hi) = (p.0 - rho * mag, p.1 + rho * mag);
+        let flush = m.0 < F32_TINY;
+        let lo = select(flush, pair::mn(lo, 0.0), lo);
+        let hi = select(flush, pair::mx(hi, 0.0), hi);
+        Envelope::round((lo, hi), Acc::Exact).unless(!(m.1 <= f32::MAX as f64))
+    }
+);
 
 fn log_env(x: Envelope, f: fn(f64) -> f64) -> Envelope {
     let (l, h) = x.ftz();
@@ -1385,8 +1459,8 @@ mod tests {
         let x = Envelope::from_f32(3.5);
         assert_eq!(Envelope::dot(&[z, z, z], &[x, z, x]), z);
         assert_eq!(
-            Envelope::reassociated_sum(&[z, z, z], &[false, true, false]),
-            Some(z)
+            Envelope::reassociated_sum(&[&[z][..], &[z], &[z]], &[false, true, false]),
+            Some(vec![z])
         );
         // while a nonzero term keeps its rounding
         let y = Envelope::from_f32(0.1);

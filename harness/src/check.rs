@@ -286,7 +286,7 @@ pub fn interpret_with<R: Real>(
 }
 
 /// Cases per CPU work item: large enough to amortize walking the IR, small enough for the cache.
-pub const CPU_CHUNK: usize = 4096;
+pub const CPU_CHUNK: usize = 1024;
 
 pub fn cpu_side(
     program: &Program,

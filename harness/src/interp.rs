@@ -18,7 +18,7 @@
 
 use cpu_ref::cubemap::{Cubemap, Level};
 use cpu_ref::texture2d::Texture2d;
-use cpu_ref::{Real, Tri};
+use cpu_ref::{lanes, Real, Tri};
 use naga::{
     BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
     Module, ScalarKind, Statement as S, TypeInner, UnaryOperator as Uo,
@@ -335,12 +335,18 @@ impl<'m> Interp<'m> {
         block: &Block,
         mask: &[bool],
     ) -> Res<()> {
+        // Only control flow changes which lanes are live: the mask is recomputed after it.
+        let mut live = Self::live(fr, mask);
+        let mut stale = false;
         for (stmt, span) in block.span_iter() {
             let offset = span.to_range().map(|r| r.start as u32);
-            let live = Self::live(fr, mask);
+            if stale {
+                live = Self::live(fr, mask);
+            }
             if !live.iter().any(|&b| b) {
                 return Ok(());
             }
+            stale = !matches!(stmt, S::Emit(_) | S::Store { .. } | S::Call { .. });
             let n = mask.len();
             match stmt {
                 S::Emit(range) => {
@@ -702,7 +708,7 @@ impl<'m> Interp<'m> {
             E::Unary { op, expr } => {
                 let v = self.eval(f, fr, *expr, n)?;
                 match (op, &*v) {
-                    (Uo::Negate, Val::F(c)) => Val::F(map_cols(c, |x| -x)),
+                    (Uo::Negate, Val::F(c)) => Val::F(each(c, lanes::neg)),
                     (Uo::Negate, Val::I(c, s)) => {
                         let s = *s;
                         Val::I(
@@ -747,16 +753,7 @@ impl<'m> Interp<'m> {
                     return unsupported("a non-boolean select condition", span);
                 };
                 match (&*a, &*b) {
-                    (Val::F(a), Val::F(b)) => Val::F(
-                        a.iter()
-                            .zip(b)
-                            .enumerate()
-                            .map(|(k, (ac, bc))| {
-                                let cc = &c[if c.len() == 1 { 0 } else { k }];
-                                (0..n).map(|i| R::select(cc[i], ac[i], bc[i])).collect()
-                            })
-                            .collect(),
-                    ),
+                    (Val::F(a), Val::F(b)) => Val::F(each3(c, a, b, lanes::select)),
                     (Val::I(a, s), Val::I(b, _)) => {
                         let mut out = a.clone();
                         for (k, col) in out.iter_mut().enumerate() {
@@ -843,9 +840,9 @@ impl<'m> Interp<'m> {
                     let Val::F(cols) = &*a else {
                         return unsupported("an integer dot product", span);
                     };
-                    Val::F(vec![lanes_sum_of_squares(cols, n)])
+                    Val::F(vec![lanes_sum_of_squares(cols, span)?])
                 } else {
-                    math(*fun, &a, b.as_deref(), c.as_deref(), n, span)?
+                    math(*fun, &a, b.as_deref(), c.as_deref(), span)?
                 }
             }
             E::As {
@@ -1048,21 +1045,16 @@ impl<'m> Interp<'m> {
             .collect();
         let flags: Vec<bool> = leaves.iter().map(|l| l.1).collect();
         let mut out = cols;
-        let mut buf = vec![R::zero(); vals.len()];
         for (k, col_k) in out.iter_mut().enumerate() {
-            for i in 0..n {
-                for (j, v) in vals.iter().enumerate() {
-                    buf[j] = col(v, k)[i];
-                }
-                let any = if sum {
-                    R::reassociated_sum(&buf, &flags)
-                } else {
-                    R::reassociated_product(&buf, &flags)
-                };
-                match any {
-                    Some(x) => col_k[i] = col_k[i].hull(x),
-                    None => return Ok(Val::F(out)),
-                }
+            let leaf_cols: Vec<&[R]> = vals.iter().map(|v| col(v, k).as_slice()).collect();
+            let any = if sum {
+                R::reassociated_sum(&leaf_cols, &flags)
+            } else {
+                R::reassociated_product(&leaf_cols, &flags)
+            };
+            match any {
+                Some(x) => *col_k = lanes::hull(col_k, &x),
+                None => return Ok(Val::F(out)),
             }
         }
         Ok(Val::F(out))
@@ -1210,9 +1202,31 @@ fn wrap(x: i64, signed: bool) -> i64 {
     }
 }
 
-fn map_cols<R: Real>(c: &[Vec<R>], f: impl Fn(R) -> R) -> Vec<Vec<R>> {
-    c.iter()
-        .map(|col| col.iter().map(|&x| f(x)).collect())
+fn map_cols<R: Real>(c: &[Vec<R>], f: impl Fn(R) -> R + Copy) -> Vec<Vec<R>> {
+    c.iter().map(|col| lanes::map(col, f)).collect()
+}
+
+/// A column operation (`cpu_ref::lanes`) on every component.
+fn each<T, U>(c: &[Vec<T>], op: impl Fn(&[T]) -> Vec<U>) -> Vec<Vec<U>> {
+    c.iter().map(|col| op(col)).collect()
+}
+
+/// A column operation on every component of two values, either of them a scalar broadcast.
+fn each2<T, U>(a: &[Vec<T>], b: &[Vec<T>], op: impl Fn(&[T], &[T]) -> Vec<U>) -> Vec<Vec<U>> {
+    let k = a.len().max(b.len());
+    (0..k).map(|i| op(col(a, i), col(b, i))).collect()
+}
+
+/// The same for three values.
+fn each3<A, B, C, U>(
+    a: &[Vec<A>],
+    b: &[Vec<B>],
+    c: &[Vec<C>],
+    op: impl Fn(&[A], &[B], &[C]) -> Vec<U>,
+) -> Vec<Vec<U>> {
+    let k = a.len().max(b.len()).max(c.len());
+    (0..k)
+        .map(|i| op(col(a, i), col(b, i), col(c, i)))
         .collect()
 }
 
@@ -1221,32 +1235,32 @@ fn col<T>(c: &[Vec<T>], k: usize) -> &Vec<T> {
     &c[if c.len() == 1 { 0 } else { k }]
 }
 
-fn zip_cols<T: Copy, U>(a: &[Vec<T>], b: &[Vec<T>], f: impl Fn(T, T) -> U) -> Vec<Vec<U>> {
-    let k = a.len().max(b.len());
-    (0..k)
-        .map(|i| {
-            col(a, i)
-                .iter()
-                .zip(col(b, i))
-                .map(|(&x, &y)| f(x, y))
-                .collect()
-        })
-        .collect()
+fn zip_cols<T: Copy, U>(a: &[Vec<T>], b: &[Vec<T>], f: impl Fn(T, T) -> U + Copy) -> Vec<Vec<U>> {
+    each2(a, b, |x, y| lanes::zip(x, y, f))
+}
+
+fn zip3_cols<A: Copy, B: Copy, C: Copy, U>(
+    a: &[Vec<A>],
+    b: &[Vec<B>],
+    c: &[Vec<C>],
+    f: impl Fn(A, B, C) -> U + Copy,
+) -> Vec<Vec<U>> {
+    each3(a, b, c, |x, y, z| lanes::zip3(x, y, z, f))
 }
 
 fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val<R>> {
     Ok(match (a, b) {
         (Val::F(a), Val::F(b)) => match op {
-            Bo::Add => Val::F(zip_cols(a, b, |x, y| x + y)),
-            Bo::Subtract => Val::F(zip_cols(a, b, |x, y| x - y)),
-            Bo::Multiply => Val::F(zip_cols(a, b, |x, y| x * y)),
-            Bo::Divide => Val::F(zip_cols(a, b, |x, y| x / y)),
-            Bo::Less => Val::B(zip_cols(a, b, |x, y| x.lt(y))),
-            Bo::LessEqual => Val::B(zip_cols(a, b, |x, y| x.le(y))),
-            Bo::Greater => Val::B(zip_cols(a, b, |x, y| x.gt(y))),
-            Bo::GreaterEqual => Val::B(zip_cols(a, b, |x, y| x.ge(y))),
-            Bo::Equal => Val::B(zip_cols(a, b, |x, y| x.eq(y))),
-            Bo::NotEqual => Val::B(zip_cols(a, b, |x, y| x.ne(y))),
+            Bo::Add => Val::F(each2(a, b, lanes::add)),
+            Bo::Subtract => Val::F(each2(a, b, lanes::sub)),
+            Bo::Multiply => Val::F(each2(a, b, lanes::mul)),
+            Bo::Divide => Val::F(each2(a, b, lanes::div)),
+            Bo::Less => Val::B(each2(a, b, lanes::lt)),
+            Bo::LessEqual => Val::B(each2(a, b, lanes::le)),
+            Bo::Greater => Val::B(each2(a, b, lanes::gt)),
+            Bo::GreaterEqual => Val::B(each2(a, b, lanes::ge)),
+            Bo::Equal => Val::B(each2(a, b, lanes::eq)),
+            Bo::NotEqual => Val::B(each2(a, b, lanes::ne)),
             _ => return unsupported(format!("the float operator {op:?}"), span),
         },
         (Val::I(a, s), Val::I(b, _)) => {
@@ -1289,6 +1303,15 @@ fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val
     })
 }
 
+trait IntoVal<R> {
+    fn into_val(self) -> Val<R>;
+}
+impl<R> IntoVal<R> for Vec<Vec<R>> {
+    fn into_val(self) -> Val<R> {
+        Val::F(self)
+    }
+}
+
 fn floats<R>(v: &Val<R>, span: Option<u32>) -> Res<&Vec<Vec<R>>> {
     match v {
         Val::F(c) => Ok(c),
@@ -1296,40 +1319,32 @@ fn floats<R>(v: &Val<R>, span: Option<u32>) -> Res<&Vec<Vec<R>>> {
     }
 }
 
-/// Per lane: the vector's components as a slice.
-fn lanes_dot<R: Real>(a: &[Vec<R>], b: &[Vec<R>], n: usize) -> Vec<R> {
-    let k = a.len();
-    let mut xs = vec![R::zero(); k];
-    let mut ys = vec![R::zero(); k];
-    (0..n)
-        .map(|i| {
-            for j in 0..k {
-                xs[j] = a[j][i];
-                ys[j] = b[j][i];
-            }
-            R::dot(&xs, &ys)
-        })
-        .collect()
+/// Per lane: the dot product of two vectors of 2, 3 or 4 components.
+fn lanes_dot<R: Real>(a: &[Vec<R>], b: &[Vec<R>], span: Option<u32>) -> Res<Vec<R>> {
+    Ok(match (a, b) {
+        ([x0, x1], [y0, y1]) => lanes::dot2(x0, x1, y0, y1),
+        ([x0, x1, x2], [y0, y1, y2]) => lanes::dot3(x0, x1, x2, y0, y1, y2),
+        ([x0, x1, x2, x3], [y0, y1, y2, y3]) => lanes::dot4(x0, x1, x2, x3, y0, y1, y2, y3),
+        _ => return unsupported("a dot product of these operands", span),
+    })
 }
 
-fn lanes_sum_of_squares<R: Real>(a: &[Vec<R>], n: usize) -> Vec<R> {
-    let mut xs = vec![R::zero(); a.len()];
-    (0..n)
-        .map(|i| {
-            for (x, col) in xs.iter_mut().zip(a) {
-                *x = col[i];
-            }
-            R::sum_of_squares(&xs)
-        })
-        .collect()
+/// Per lane: the sum of the squares of a vector's 2, 3 or 4 components.
+fn lanes_sum_of_squares<R: Real>(a: &[Vec<R>], span: Option<u32>) -> Res<Vec<R>> {
+    Ok(match a {
+        [x] => lanes::sum_of_squares1(x),
+        [x0, x1] => lanes::sum_of_squares2(x0, x1),
+        [x0, x1, x2] => lanes::sum_of_squares3(x0, x1, x2),
+        [x0, x1, x2, x3] => lanes::sum_of_squares4(x0, x1, x2, x3),
+        _ => return unsupported("the length of a value of this size", span),
+    })
 }
 
-fn math<R: Real>(
+fn math<'v, R: Real>(
     fun: Mf,
-    a: &Val<R>,
-    b: Option<&Val<R>>,
-    c: Option<&Val<R>>,
-    n: usize,
+    a: &'v Val<R>,
+    b: Option<&'v Val<R>>,
+    c: Option<&'v Val<R>>,
     span: Option<u32>,
 ) -> Res<Val<R>> {
     // Integer min/max/clamp/abs/reverseBits: exact.
@@ -1380,16 +1395,16 @@ fn math<R: Real>(
         None => None,
     };
     let un = |f: fn(R) -> R| Val::F(map_cols(a, f));
-    let need = |x: Option<&Vec<Vec<R>>>| -> Res<Vec<Vec<R>>> {
-        x.cloned().map_or_else(
+    let need = |x: Option<&'v Vec<Vec<R>>>| -> Res<&'v Vec<Vec<R>>> {
+        x.map_or_else(
             || unsupported(format!("{fun:?} without its operands"), span),
             Ok,
         )
     };
     Ok(match fun {
-        Mf::Abs => un(R::abs),
-        Mf::Sqrt => un(R::sqrt),
-        Mf::InverseSqrt => un(R::inverse_sqrt),
+        Mf::Abs => Val::F(each(a, lanes::abs)),
+        Mf::Sqrt => Val::F(each(a, lanes::sqrt)),
+        Mf::InverseSqrt => Val::F(each(a, lanes::inverse_sqrt)),
         Mf::Exp => un(R::exp),
         Mf::Exp2 => un(R::exp2),
         Mf::Log => un(R::ln),
@@ -1405,7 +1420,7 @@ fn math<R: Real>(
         Mf::Round => un(R::round),
         Mf::Trunc => un(R::trunc),
         Mf::Fract => un(|x| x - x.floor()),
-        Mf::Saturate => un(R::saturate),
+        Mf::Saturate => Val::F(each(a, lanes::saturate)),
         Mf::Sign => un(|x| {
             R::select(
                 x.gt(R::zero()),
@@ -1415,97 +1430,54 @@ fn math<R: Real>(
         }),
         Mf::Radians => un(|x| x * R::wgsl_literal(std::f32::consts::PI / 180.0)),
         Mf::Degrees => un(|x| x * R::wgsl_literal(180.0 / std::f32::consts::PI)),
-        Mf::Atan2 => Val::F(zip_cols(a, &need(b)?, R::atan2)),
-        Mf::Pow => Val::F(zip_cols(a, &need(b)?, R::pow)),
-        Mf::Min => Val::F(zip_cols(a, &need(b)?, R::min)),
-        Mf::Max => Val::F(zip_cols(a, &need(b)?, R::max)),
-        Mf::Step => Val::F(zip_cols(a, &need(b)?, |edge, x| {
+        Mf::Atan2 => Val::F(zip_cols(a, need(b)?, R::atan2)),
+        Mf::Pow => Val::F(zip_cols(a, need(b)?, R::pow)),
+        Mf::Min => Val::F(each2(a, need(b)?, lanes::min)),
+        Mf::Max => Val::F(each2(a, need(b)?, lanes::max)),
+        Mf::Step => Val::F(zip_cols(a, need(b)?, |edge, x| {
             R::select(x.ge(edge), R::one(), R::zero())
         })),
         Mf::Clamp => {
-            let lo = zip_cols(a, &need(b)?, R::max);
-            Val::F(zip_cols(&lo, &need(c)?, R::min))
+            let lo = each2(a, need(b)?, lanes::max);
+            Val::F(each2(&lo, need(c)?, lanes::min))
         }
-        Mf::Mix => {
-            let b = need(b)?;
-            let c = need(c)?;
-            let k = a.len();
-            Val::F(
-                (0..k)
-                    .map(|j| {
-                        (0..n)
-                            .map(|i| a[j][i].mix(b[j][i], col(&c, j)[i]))
-                            .collect()
-                    })
-                    .collect(),
-            )
-        }
+        Mf::Mix => Val::F(each3(a, need(b)?, need(c)?, lanes::mix)),
         Mf::Fma => {
             // WGSL's fma is inherited from e1 * e2 + e3.
-            let p = zip_cols(a, &need(b)?, |x, y| x * y);
-            Val::F(zip_cols(&p, &need(c)?, |x, y| x + y))
+            let p = each2(a, need(b)?, lanes::mul);
+            Val::F(each2(&p, need(c)?, lanes::add))
         }
         Mf::SmoothStep => {
             // Inherited from t * t * (3 − 2t), t = clamp((x − low) / (high − low), 0, 1).
-            let b = need(b)?;
-            let c = need(c)?;
-            let k = c.len();
-            Val::F(
-                (0..k)
-                    .map(|j| {
-                        (0..n)
-                            .map(|i| {
-                                let (lo, hi, x) = (col(a, j)[i], col(&b, j)[i], c[j][i]);
-                                let t = ((x - lo) / (hi - lo)).saturate();
-                                t * t * (R::c(3.0) - R::c(2.0) * t)
-                            })
-                            .collect()
-                    })
-                    .collect(),
-            )
+            zip3_cols(a, need(b)?, need(c)?, |lo, hi, x| {
+                let t = ((x - lo) / (hi - lo)).saturate();
+                t * t * (R::c(3.0) - R::c(2.0) * t)
+            })
+            .into_val()
         }
-        Mf::Dot => Val::F(vec![lanes_dot(a, &need(b)?, n)]),
-        Mf::Length => Val::F(vec![lanes_sum_of_squares(a, n)
-            .into_iter()
-            .map(R::sqrt)
-            .collect()]),
+        Mf::Dot => Val::F(vec![lanes_dot(a, need(b)?, span)?]),
+        Mf::Length => Val::F(vec![lanes::sqrt(&lanes_sum_of_squares(a, span)?)]),
         Mf::Distance => {
-            let d = zip_cols(a, &need(b)?, |x, y| x - y);
-            Val::F(vec![lanes_sum_of_squares(&d, n)
-                .into_iter()
-                .map(R::sqrt)
-                .collect()])
+            let d = each2(a, need(b)?, lanes::sub);
+            Val::F(vec![lanes::sqrt(&lanes_sum_of_squares(&d, span)?)])
         }
         Mf::Normalize => {
-            let len: Vec<R> = lanes_sum_of_squares(a, n)
-                .into_iter()
-                .map(R::sqrt)
-                .collect();
-            Val::F(
-                a.iter()
-                    .map(|c| c.iter().zip(&len).map(|(&x, &l)| x / l).collect())
-                    .collect(),
-            )
+            let len = lanes::sqrt(&lanes_sum_of_squares(a, span)?);
+            Val::F(a.iter().map(|c| lanes::div(c, &len)).collect())
         }
         Mf::Cross => {
             let b = need(b)?;
-            let m = |i: usize, j: usize| -> Vec<R> {
-                (0..n)
-                    .map(|l| a[i][l] * b[j][l] - a[j][l] * b[i][l])
-                    .collect()
-            };
+            if a.len() != 3 || b.len() != 3 {
+                return unsupported("a cross product of these operands", span);
+            }
+            let m = |i: usize, j: usize| lanes::cross_term(&a[i], &b[j], &a[j], &b[i]);
             Val::F(vec![m(1, 2), m(2, 0), m(0, 1)])
         }
         Mf::Reflect => {
             // e1 − 2 dot(e2, e1) e2
             let b = need(b)?;
-            let d = lanes_dot(&b, a, n);
-            Val::F(
-                a.iter()
-                    .zip(&b)
-                    .map(|(ac, bc)| (0..n).map(|i| ac[i] - R::c(2.0) * d[i] * bc[i]).collect())
-                    .collect(),
-            )
+            let d = vec![lanes_dot(b, a, span)?];
+            zip3_cols(a, b, &d, |e1, e2, d| e1 - R::c(2.0) * d * e2).into_val()
         }
         other => return unsupported(format!("the built-in {other:?}"), span),
     })

@@ -1,0 +1,485 @@
+//! Columns of lanes: one scalar operation applied to every case of a batch at once.
+//!
+//! The interpreter evaluates each IR operation over a whole batch: one column per vector
+//! component, one lane per case. The operations of [`Envelope`](crate::Envelope) and
+//! [`Interval`](crate::Interval) are written without data-dependent branches, so that a loop over
+//! lanes becomes SIMD code. [`lane_op!`] writes such a loop once and compiles it three times, for
+//! AVX-512, for AVX2 with FMA, and for the target's baseline, and the widest the CPU has runs.
+//!
+//! The three are one source: IEEE 754 operations give the same bits in a vector lane as in a
+//! scalar register, and Rust neither reassociates nor contracts floating-point arithmetic, so
+//! every [`Isa`] returns the same values (the tests at the end hold them to it).
+//!
+//! A loop's lane function is `#[inline(always)]`, and so is every operation of the two interval
+//! types: a closure handed to a generic loop would be a function of its own, called from three
+//! copies, and would not inline into the wide one. [`map`], [`zip`] and [`zip3`] are those
+//! generic loops, for the operations that have no vector form anyway (libm's functions,
+//! integers, booleans).
+
+use crate::{Real, Tri};
+
+/// An instruction set the loops are compiled for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Isa {
+    Avx512,
+    Avx2,
+    Portable,
+}
+
+/// The widest instruction set this CPU runs (detected once).
+pub fn isa() -> Isa {
+    static BEST: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
+    *BEST.get_or_init(|| {
+        #[cfg(target_arch = "x86_64")]
+        {
+            use std::arch::is_x86_feature_detected as has;
+            if has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
+                if has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt") {
+                    return Isa::Avx512;
+                }
+            }
+            if has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Portable
+    })
+}
+
+thread_local! {
+    static FORCED: std::cell::Cell<Option<Isa>> = const { std::cell::Cell::new(None) };
+}
+
+/// The instruction set this thread's loops run on: the CPU's widest, or one no wider that a test
+/// asked for with [`on`].
+#[inline]
+pub fn current() -> Isa {
+    let best = isa();
+    match FORCED.with(|f| f.get()) {
+        Some(Isa::Portable) => Isa::Portable,
+        Some(Isa::Avx2) if best != Isa::Portable => Isa::Avx2,
+        _ => best,
+    }
+}
+
+/// Runs `f` with this thread's loops on `isa` (or the widest below it that the CPU has).
+pub fn on<T>(isa: Isa, f: impl FnOnce() -> T) -> T {
+    let before = FORCED.with(|c| c.replace(Some(isa)));
+    let out = f();
+    FORCED.with(|c| c.set(before));
+    out
+}
+
+/// Every instruction set this CPU runs, the widest first.
+pub fn available() -> Vec<Isa> {
+    let best = isa();
+    [Isa::Avx512, Isa::Avx2, Isa::Portable]
+        .into_iter()
+        .skip_while(|&i| i != best)
+        .collect()
+}
+
+/// The one length of a batch's columns.
+#[doc(hidden)]
+#[inline(always)]
+pub fn common_len(lens: &[usize]) -> usize {
+    let n = lens[0];
+    assert!(
+        lens.iter().all(|&l| l == n),
+        "columns of one batch have one length"
+    );
+    n
+}
+
+/// Defines `fn name(cols...; consts...) -> Vec<Out>`: the lane function applied to lane i of
+/// every column (and to the same constants in every lane), compiled for each [`Isa`] and run on
+/// [`current`].
+#[macro_export]
+macro_rules! lane_op {
+    (
+        $(#[$m:meta])*
+        $vis:vis fn $name:ident $(<$R:ident: $bound:path>)?
+            ($($a:ident: $ta:ty),+ $(; $($p:ident: $tp:ty),+)?) -> $out:ty $body:block
+    ) => {
+        $(#[$m])*
+        $vis fn $name $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
+            #[inline(always)]
+            fn lane $(<$R: $bound>)? ($($a: $ta),+ $($(, $p: $tp)+)?) -> $out $body
+            #[inline(always)]
+            fn all $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
+                let n = $crate::lanes::common_len(&[$($a.len()),+]);
+                $(let $a = &$a[..n];)+
+                let mut out = Vec::with_capacity(n);
+                let dst = &mut out.spare_capacity_mut()[..n];
+                for i in 0..n {
+                    dst[i].write(lane($($a[i]),+ $($(, $p)+)?));
+                }
+                // SAFETY: the first n elements were all written above.
+                unsafe { out.set_len(n) };
+                out
+            }
+            #[cfg(target_arch = "x86_64")]
+            {
+                #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+                fn wide $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
+                    all($($a),+ $($(, $p)+)?)
+                }
+                #[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+                fn narrow $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
+                    all($($a),+ $($(, $p)+)?)
+                }
+                match $crate::lanes::current() {
+                    // SAFETY: `current` names only instruction sets the CPU was found to run.
+                    $crate::lanes::Isa::Avx512 => return unsafe { wide($($a),+ $($(, $p)+)?) },
+                    $crate::lanes::Isa::Avx2 => return unsafe { narrow($($a),+ $($(, $p)+)?) },
+                    $crate::lanes::Isa::Portable => {}
+                }
+            }
+            all($($a),+ $($(, $p)+)?)
+        }
+    };
+}
+pub use lane_op;
+
+// ---------------------------------------------------------------- generic loops
+
+/// `f(a[i])` for every lane.
+pub fn map<A: Copy, U>(a: &[A], f: impl Fn(A) -> U) -> Vec<U> {
+    a.iter().map(|&x| f(x)).collect()
+}
+
+/// `f(a[i], b[i])` for every lane.
+pub fn zip<A: Copy, B: Copy, U>(a: &[A], b: &[B], f: impl Fn(A, B) -> U) -> Vec<U> {
+    common_len(&[a.len(), b.len()]);
+    a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect()
+}
+
+/// `f(a[i], b[i], c[i])` for every lane.
+pub fn zip3<A: Copy, B: Copy, C: Copy, U>(
+    a: &[A],
+    b: &[B],
+    c: &[C],
+    f: impl Fn(A, B, C) -> U,
+) -> Vec<U> {
+    common_len(&[a.len(), b.len(), c.len()]);
+    a.iter()
+        .zip(b)
+        .zip(c)
+        .map(|((&x, &y), &z)| f(x, y, z))
+        .collect()
+}
+
+// ---------------------------------------------------------------- the operations of a Real
+
+lane_op!(
+    pub fn add<R: Real>(a: R, b: R) -> R {
+        a + b
+    }
+);
+lane_op!(
+    pub fn sub<R: Real>(a: R, b: R) -> R {
+        a - b
+    }
+);
+lane_op!(
+    pub fn mul<R: Real>(a: R, b: R) -> R {
+        a * b
+    }
+);
+lane_op!(
+    pub fn div<R: Real>(a: R, b: R) -> R {
+        a / b
+    }
+);
+lane_op!(
+    pub fn neg<R: Real>(a: R) -> R {
+        -a
+    }
+);
+lane_op!(
+    pub fn abs<R: Real>(a: R) -> R {
+        a.abs()
+    }
+);
+lane_op!(
+    pub fn sqrt<R: Real>(a: R) -> R {
+        a.sqrt()
+    }
+);
+lane_op!(
+    pub fn inverse_sqrt<R: Real>(a: R) -> R {
+        a.inverse_sqrt()
+    }
+);
+lane_op!(
+    pub fn saturate<R: Real>(a: R) -> R {
+        a.saturate()
+    }
+);
+lane_op!(
+    pub fn min<R: Real>(a: R, b: R) -> R {
+        a.min(b)
+    }
+);
+lane_op!(
+    pub fn max<R: Real>(a: R, b: R) -> R {
+        a.max(b)
+    }
+);
+lane_op!(
+    pub fn mix<R: Real>(a: R, b: R, t: R) -> R {
+        a.mix(b, t)
+    }
+);
+lane_op!(
+    pub fn hull<R: Real>(a: R, b: R) -> R {
+        a.hull(b)
+    }
+);
+lane_op!(
+    pub fn select<R: Real>(c: Tri, a: R, b: R) -> R {
+        R::select(c, a, b)
+    }
+);
+lane_op!(
+    pub fn lt<R: Real>(a: R, b: R) -> Tri {
+        a.lt(b)
+    }
+);
+lane_op!(
+    pub fn le<R: Real>(a: R, b: R) -> Tri {
+        a.le(b)
+    }
+);
+lane_op!(
+    pub fn gt<R: Real>(a: R, b: R) -> Tri {
+        a.gt(b)
+    }
+);
+lane_op!(
+    pub fn ge<R: Real>(a: R, b: R) -> Tri {
+        a.ge(b)
+    }
+);
+lane_op!(
+    pub fn eq<R: Real>(a: R, b: R) -> Tri {
+        a.eq(b)
+    }
+);
+lane_op!(
+    pub fn ne<R: Real>(a: R, b: R) -> Tri {
+        a.ne(b)
+    }
+);
+lane_op!(
+    /// a·b − c·d: one component of a cross product.
+    pub fn cross_term<R: Real>(a: R, b: R, c: R, d: R) -> R {
+        a * b - c * d
+    }
+);
+lane_op!(
+    pub fn dot2<R: Real>(x0: R, x1: R, y0: R, y1: R) -> R {
+        R::dot(&[x0, x1], &[y0, y1])
+    }
+);
+lane_op!(
+    pub fn dot3<R: Real>(x0: R, x1: R, x2: R, y0: R, y1: R, y2: R) -> R {
+        R::dot(&[x0, x1, x2], &[y0, y1, y2])
+    }
+);
+lane_op!(
+    pub fn dot4<R: Real>(x0: R, x1: R, x2: R, x3: R, y0: R, y1: R, y2: R, y3: R) -> R {
+        R::dot(&[x0, x1, x2, x3], &[y0, y1, y2, y3])
+    }
+);
+lane_op!(
+    pub fn sum_of_squares1<R: Real>(x0: R) -> R {
+        R::sum_of_squares(&[x0])
+    }
+);
+lane_op!(
+    pub fn sum_of_squares2<R: Real>(x0: R, x1: R) -> R {
+        R::sum_of_squares(&[x0, x1])
+    }
+);
+lane_op!(
+    pub fn sum_of_squares3<R: Real>(x0: R, x1: R, x2: R) -> R {
+        R::sum_of_squares(&[x0, x1, x2])
+    }
+);
+lane_op!(
+    pub fn sum_of_squares4<R: Real>(x0: R, x1: R, x2: R, x3: R) -> R {
+        R::sum_of_squares(&[x0, x1, x2, x3])
+    }
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Envelope, Interval};
+
+    /// Random envelopes and intervals around f32 values of every sign and size, with zeros,
+    /// subnormals, points, huge values and the indeterminate one among them.
+    fn columns(n: usize, seed: u64) -> (Vec<Envelope>, Vec<Interval>) {
+        let mut x = seed;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let special = [
+            0.0f32,
+            -0.0,
+            1.0,
+            -1.0,
+            1e-40,
+            -1e-40,
+            f32::MIN_POSITIVE,
+            3e38,
+            -3e38,
+            0.5,
+        ];
+        let mut env = Vec::with_capacity(n);
+        let mut int = Vec::with_capacity(n);
+        for _ in 0..n {
+            let r = next();
+            let pick = |r: u64| -> f32 {
+                if r % 5 == 0 {
+                    special[(r >> 8) as usize % special.len()]
+                } else {
+                    // a random f32 with exponent in a wide range
+                    let e = ((r >> 8) % 80) as i32 - 40;
+                    let m = ((r >> 20) % (1 << 23)) as f32 / (1 << 23) as f32 + 1.0;
+                    let s = if (r >> 60) & 1 == 1 { -1.0 } else { 1.0 };
+                    s * m * 2f32.powi(e)
+                }
+            };
+            let (a, b) = (pick(r), pick(next()));
+            let (lo, hi) = (a.min(b) as f64, a.max(b) as f64);
+            if r % 97 == 0 {
+                env.push(Envelope::INDETERMINATE);
+                int.push(Interval::new(f64::NEG_INFINITY, f64::INFINITY));
+            } else {
+                env.push(Envelope::new(lo, hi));
+                // an interval need not lie on the f32 grid
+                int.push(Interval::new(lo - lo.abs() * 1e-12, hi + hi.abs() * 3e-13));
+            }
+        }
+        (env, int)
+    }
+
+    fn same<T: PartialEq + std::fmt::Debug>(what: &str, a: &[T], b: &[T]) {
+        for (i, (x, y)) in a.iter().zip(b).enumerate() {
+            assert!(x == y, "{what}, lane {i}: {x:?} against {y:?}");
+        }
+    }
+
+    fn bits(v: &[Envelope]) -> Vec<(u64, u64)> {
+        v.iter().map(|e| (e.lo.to_bits(), e.hi.to_bits())).collect()
+    }
+    fn ibits(v: &[Interval]) -> Vec<(u64, u64)> {
+        v.iter().map(|e| (e.lo.to_bits(), e.hi.to_bits())).collect()
+    }
+
+    /// Every instruction set gives the bits of the scalar operations, lane by lane.
+    #[test]
+    fn every_instruction_set_gives_the_scalar_bits() {
+        let n = 4099; // not a multiple of any vector width
+        let (ea, ia) = columns(n, 0x9E37_79B9_7F4A_7C15);
+        let (eb, ib) = columns(n, 0xD1B5_4A32_D192_ED03);
+        let (ec, ic) = columns(n, 0x8CB9_2BA7_2F3D_8DD7);
+        let tri: Vec<Tri> = lt(&ea, &eb);
+        for isa in available() {
+            on(isa, || {
+                let scalar2 = |f: fn(Envelope, Envelope) -> Envelope| -> Vec<(u64, u64)> {
+                    bits(
+                        &ea.iter()
+                            .zip(&eb)
+                            .map(|(&x, &y)| f(x, y))
+                            .collect::<Vec<_>>(),
+                    )
+                };
+                let w = format!("{isa:?}");
+                same(&w, &bits(&add(&ea, &eb)), &scalar2(|x, y| x + y));
+                same(&w, &bits(&sub(&ea, &eb)), &scalar2(|x, y| x - y));
+                same(&w, &bits(&mul(&ea, &eb)), &scalar2(|x, y| x * y));
+                same(&w, &bits(&div(&ea, &eb)), &scalar2(|x, y| x / y));
+                same(&w, &bits(&min(&ea, &eb)), &scalar2(|x, y| x.min(y)));
+                same(&w, &bits(&hull(&ea, &eb)), &scalar2(|x, y| x.hull(y)));
+                let scalar1 = |f: fn(Envelope) -> Envelope| -> Vec<(u64, u64)> {
+                    bits(&ea.iter().map(|&x| f(x)).collect::<Vec<_>>())
+                };
+                same(&w, &bits(&sqrt(&ea)), &scalar1(|x| x.sqrt()));
+                same(
+                    &w,
+                    &bits(&inverse_sqrt(&ea)),
+                    &scalar1(|x| x.inverse_sqrt()),
+                );
+                same(&w, &bits(&abs(&ea)), &scalar1(|x| x.abs()));
+                same(&w, &bits(&saturate(&ea)), &scalar1(|x| x.saturate()));
+                let scalar_mix: Vec<Envelope> = (0..n).map(|i| ea[i].mix(eb[i], ec[i])).collect();
+                same(&w, &bits(&mix(&ea, &eb, &ec)), &bits(&scalar_mix));
+                let scalar_dot: Vec<Envelope> = (0..n)
+                    .map(|i| Envelope::dot(&[ea[i], eb[i], ec[i]], &[ec[i], ea[i], eb[i]]))
+                    .collect();
+                same(
+                    &w,
+                    &bits(&dot3(&ea, &eb, &ec, &ec, &ea, &eb)),
+                    &bits(&scalar_dot),
+                );
+                let scalar_sel: Vec<Envelope> = (0..n)
+                    .map(|i| Envelope::select(tri[i], ea[i], eb[i]))
+                    .collect();
+                same(&w, &bits(&select(&tri, &ea, &eb)), &bits(&scalar_sel));
+                let scalar_lt: Vec<Tri> = (0..n).map(|i| ea[i].lt(eb[i])).collect();
+                same(&w, &lt(&ea, &eb), &scalar_lt);
+
+                let iscalar2 = |f: fn(Interval, Interval) -> Interval| -> Vec<(u64, u64)> {
+                    ibits(
+                        &ia.iter()
+                            .zip(&ib)
+                            .map(|(&x, &y)| f(x, y))
+                            .collect::<Vec<_>>(),
+                    )
+                };
+                same(&w, &ibits(&add(&ia, &ib)), &iscalar2(|x, y| x + y));
+                same(&w, &ibits(&mul(&ia, &ib)), &iscalar2(|x, y| x * y));
+                same(&w, &ibits(&div(&ia, &ib)), &iscalar2(|x, y| x / y));
+                let isq: Vec<Interval> = ia.iter().map(|&x| x.sqrt()).collect();
+                same(&w, &ibits(&sqrt(&ia)), &ibits(&isq));
+                let idot: Vec<Interval> = (0..n)
+                    .map(|i| Interval::sum_of_squares(&[ia[i], ib[i], ic[i]]))
+                    .collect();
+                same(&w, &ibits(&sum_of_squares3(&ia, &ib, &ic)), &ibits(&idot));
+            });
+        }
+    }
+
+    /// The directed operations enclose the exact result: an f64 interval operation checked
+    /// against exact rational arithmetic on the endpoints' products (f32 endpoints multiply
+    /// exactly in f64, so the Interval product of two f32 points must be that point).
+    #[test]
+    fn products_and_sums_of_f32_points_are_exact_and_quotients_enclose() {
+        let (e, _) = columns(2000, 42);
+        for w in e.windows(2) {
+            let (a, b) = (w[0].lo, w[1].lo);
+            if !(a.is_finite() && b.is_finite()) {
+                continue;
+            }
+            let p = Interval::new(a, a) * Interval::new(b, b);
+            assert_eq!((p.lo, p.hi), (a * b, a * b), "{a:e} × {b:e}");
+            if b != 0.0 {
+                let q = Interval::new(a, a) / Interval::new(b, b);
+                // q.lo · b ≤ a ≤ q.hi · b for b > 0 (reversed for b < 0), checked exactly by FMA
+                let (lo_r, hi_r) = (q.lo.mul_add(b, -a), q.hi.mul_add(b, -a));
+                if b > 0.0 {
+                    assert!(lo_r <= 0.0 && hi_r >= 0.0, "{a:e} / {b:e}: {q:?}");
+                } else {
+                    assert!(lo_r >= 0.0 && hi_r <= 0.0, "{a:e} / {b:e}: {q:?}");
+                }
+                assert!(q.hi - q.lo <= 2.0 * (q.lo.next_up() - q.lo).abs().max(1e-300));
+            }
+        }
+    }
+}
