@@ -332,7 +332,8 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
             "d_end_to_end": d,
             "harmonic_bound_b_c": bound,
             "d_over_bound": d / bound,
-            "ns_per_operation_one_thread": ops
+            "instruction_set": format!("{:?}", cpu_ref::lanes::isa()),
+            "ns_per_lane_one_thread": ops
                 .iter()
                 .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
                 .collect::<serde_json::Map<_, _>>(),
@@ -357,56 +358,58 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
             bound,
             d / bound
         );
-        let ops: Vec<String> = ops.iter().map(|(k, v)| format!("{k} {v:.1}")).collect();
-        println!("(e) ns per operation, one thread: {}", ops.join(", "));
+        let ops: Vec<String> = ops.iter().map(|(k, v)| format!("{k} {v:.2}")).collect();
+        println!(
+            "(e) ns per lane of a column operation, one thread, {:?}: {}",
+            cpu_ref::lanes::isa(),
+            ops.join(", ")
+        );
     }
     Ok(0)
 }
 
-/// Nanoseconds per operation of the CPU side's two interval scalars, one thread, on the batch's
-/// own argument values (each first divided by 3, so that it is an interval of some width, as
-/// values inside an interpretation are): where (c)'s time goes.
+/// Nanoseconds per lane of the interpreter's column operations (`cpu_ref::lanes`) on the two
+/// interval scalars, one thread, over a column of one CPU chunk of the batch's own argument values
+/// (each first divided by 3, so that it is an interval of some width, as values inside an
+/// interpretation are): where (c)'s time goes.
 fn operation_costs(args: &[f32], repeat: usize) -> Vec<(&'static str, f64)> {
-    fn cost<R: Real>(args: &[f32], repeat: usize, f: fn(R, R) -> R) -> f64 {
+    fn cost<R: Real>(args: &[f32], repeat: usize, f: fn(&[R], &[R]) -> Vec<R>) -> f64 {
         let third = |x: f32| R::from_f32(x) / R::from_f32(3.0);
-        let n = (args.len() / 2).min(4096);
+        let n = (args.len() / 2).min(CPU_CHUNK);
         let a: Vec<R> = args[..n].iter().map(|&x| third(x)).collect();
         let b: Vec<R> = args[n..2 * n]
             .iter()
             .map(|&x| third(x.abs() + 0.5))
             .collect();
-        let mut out = vec![R::zero(); n];
-        let passes = 64;
+        let passes = 256;
         median(
             (0..repeat)
                 .map(|_| {
                     let t = Instant::now();
                     for _ in 0..passes {
-                        for i in 0..n {
-                            out[i] = f(a[i], b[i]);
-                        }
-                        std::hint::black_box(&out);
+                        std::hint::black_box(f(&a, &b));
                     }
                     t.elapsed().as_secs_f64() * 1e9 / (passes * n) as f64
                 })
                 .collect(),
         )
     }
+    use cpu_ref::lanes;
     vec![
-        ("envelope +", cost::<Envelope>(args, repeat, |x, y| x + y)),
-        ("envelope ×", cost::<Envelope>(args, repeat, |x, y| x * y)),
-        ("envelope ÷", cost::<Envelope>(args, repeat, |x, y| x / y)),
+        ("envelope +", cost::<Envelope>(args, repeat, lanes::add)),
+        ("envelope ×", cost::<Envelope>(args, repeat, lanes::mul)),
+        ("envelope ÷", cost::<Envelope>(args, repeat, lanes::div)),
         (
             "envelope sqrt",
-            cost::<Envelope>(args, repeat, |_, y| y.sqrt()),
+            cost::<Envelope>(args, repeat, |_, y| lanes::sqrt(y)),
         ),
-        ("interval +", cost::<Interval>(args, repeat, |x, y| x + y)),
-        ("interval ×", cost::<Interval>(args, repeat, |x, y| x * y)),
-        ("interval ÷", cost::<Interval>(args, repeat, |x, y| x / y)),
+        ("interval +", cost::<Interval>(args, repeat, lanes::add)),
+        ("interval ×", cost::<Interval>(args, repeat, lanes::mul)),
+        ("interval ÷", cost::<Interval>(args, repeat, lanes::div)),
         (
             "interval sqrt",
-            cost::<Interval>(args, repeat, |_, y| y.sqrt()),
+            cost::<Interval>(args, repeat, |_, y| lanes::sqrt(y)),
         ),
-        ("f64 ×", cost::<f64>(args, repeat, |x, y| x * y)),
+        ("f64 ×", cost::<f64>(args, repeat, lanes::mul)),
     ]
 }

@@ -127,7 +127,7 @@ fn shrinking_ends_at_one_failing_parameter_set() {
     });
     match r {
         Err(TestError::Fail(_, minimal)) => {
-            let inside: Vec<_> = harness::check::arguments(&p.kernel, &minimal).kept;
+            let inside = harness::check::arguments(&p.kernel, &minimal).kept;
             assert_eq!(inside.len(), 1, "shrunk to {} sets", inside.len());
         }
         other => panic!("the mutant should fail: {other:?}"),

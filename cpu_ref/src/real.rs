@@ -457,18 +457,27 @@ mod pair {
     pub fn neg(a: I) -> I {
         (-a.1, -a.0)
     }
-    /// The product of two intervals: the extremes lie at the four corners.
+    /// The four corners of a product that can be its extremes: x·y is linear in y, so for a
+    /// given x it is least at y = lo where x ≥ 0 and at y = hi where x < 0 (greatest the other
+    /// way), and the least of the box is the lesser of the two x = lo, x = hi: two products for
+    /// each end instead of four.
+    #[inline(always)]
+    pub fn corners(a: I, b: I) -> [(f64, f64); 4] {
+        let (pl, ph) = (a.0 >= 0.0, a.1 >= 0.0);
+        [
+            (a.0, select(pl, b.0, b.1)),
+            (a.1, select(ph, b.0, b.1)),
+            (a.0, select(pl, b.1, b.0)),
+            (a.1, select(ph, b.1, b.0)),
+        ]
+    }
+    /// The product of two intervals.
     #[inline(always)]
     pub fn mul(a: I, b: I) -> I {
-        let p = [
-            dir::mul(a.0, b.0),
-            dir::mul(a.0, b.1),
-            dir::mul(a.1, b.0),
-            dir::mul(a.1, b.1),
-        ];
+        let [l0, l1, h0, h1] = corners(a, b);
         (
-            mn(mn(p[0].0, p[1].0), mn(p[2].0, p[3].0)),
-            mx(mx(p[0].1, p[1].1), mx(p[2].1, p[3].1)),
+            mn(dir::mul(l0.0, l0.1).0, dir::mul(l1.0, l1.1).0),
+            mx(dir::mul(h0.0, h0.1).1, dir::mul(h1.0, h1.1).1),
         )
     }
     /// The quotient, for a divisor that excludes 0: x/y rises with x, and with y it falls where
@@ -481,6 +490,17 @@ mod pair {
         (
             dir::div(xl, select(xl >= 0.0, yh, yl)).0,
             dir::div(xh, select(xh >= 0.0, yl, yh)).1,
+        )
+    }
+    /// The same, rounded to nearest (for a caller that allows for it).
+    #[inline(always)]
+    pub fn div_nearest(a: I, b: I) -> I {
+        let flip = b.1 < 0.0;
+        let (xl, xh) = (select(flip, -a.1, a.0), select(flip, -a.0, a.1));
+        let (yl, yh) = (select(flip, -b.1, b.0), select(flip, -b.0, b.1));
+        (
+            xl / select(xl >= 0.0, yh, yl),
+            xh / select(xh >= 0.0, yl, yh),
         )
     }
     /// |x|: itself, its negation, or [0, max] where it holds 0.
@@ -497,12 +517,14 @@ mod pair {
     pub fn sqrt(a: I) -> I {
         (mx(dir::sqrt(a.0).0, 0.0), dir::sqrt(a.1).1)
     }
-    /// 1/√x of x > 0: falling, so [1/√hi, 1/√lo].
+    /// 1/√x of x > 0: falling, so [1/√hi, 1/√lo]. Each end takes three roundings (√, ÷ and
+    /// the widening product), each within 2⁻⁵³ relative, so a relative 2⁻⁵⁰ outward covers them.
     #[inline(always)]
     pub fn inverse_sqrt(a: I) -> I {
+        let e = f64::from_bits((1023 - 50) << 52);
         (
-            dir::div(1.0, dir::sqrt(a.1).1).0,
-            dir::div(1.0, dir::sqrt(a.0).0).1,
+            (1.0 / a.1.sqrt()) * (1.0 - e),
+            (1.0 / a.0.sqrt()) * (1.0 + e),
         )
     }
 }
@@ -666,6 +688,7 @@ mod iv {
 /// The f32 ULP at magnitude |x| as WGSL's accuracy rules use it: the spacing of f32 values in the
 /// binade of x (the larger spacing at a power of two, which is the conservative choice), and the
 /// smallest normal spacing below 2⁻¹²⁶.
+#[inline(always)]
 pub fn ulp_f32(x: f64) -> f64 {
     // 2^(e − 23) for |x| in [2^e, 2^(e+1)), e read off the f64 exponent field and held at ≥ −126;
     // no branch, so that a column of them is SIMD code.
@@ -834,15 +857,16 @@ impl Envelope {
 // ---------------------------------------------------------------- operators
 
 /// Exact f64 bounds of × on f32 values, for the envelope: a product of two f32 values is exact in
-/// f64 (24 + 24 significand bits < 53), so four plain products are the corners. (+ and − are
+/// f64 (24 + 24 significand bits < 53), so four plain products are the corners (on other values,
+/// the corners rounded to nearest). (+ and − are
 /// exact after TwoSum, `pair::add`, so a result on the f32 grid is not pushed one f32 ULP out for
 /// nothing.)
 #[inline(always)]
 fn f32_product(a: iv::I, b: iv::I) -> iv::I {
-    let p = [a.0 * b.0, a.0 * b.1, a.1 * b.0, a.1 * b.1];
+    let [l0, l1, h0, h1] = pair::corners(a, b);
     (
-        pair::mn(pair::mn(p[0], p[1]), pair::mn(p[2], p[3])),
-        pair::mx(pair::mx(p[0], p[1]), pair::mx(p[2], p[3])),
+        pair::mn(l0.0 * l0.1, l1.0 * l1.1),
+        pair::mx(h0.0 * h0.1, h1.0 * h1.1),
     )
 }
 
@@ -1205,7 +1229,9 @@ impl Real for Envelope {
     /// Inherited from the sum of x[i]·y[i], in an order the implementation chooses and possibly
     /// fused: the exact sum, widened by the classic bound n·u·Σ|x[i]·y[i]| (Higham, "Accuracy and
     /// Stability of Numerical Algorithms", eq. 3.5) with u = 2⁻²⁴ ≤ ulp(S)/2 — we allow (n + 1)
-    /// ULPs of S = Σ|x[i]·y[i]|, which covers every order of evaluation.
+    /// ULPs of S = Σ|x[i]·y[i]|, which covers every order of evaluation. The one ULP beyond
+    /// Higham's n also covers the f64 roundings of the sums here (below 2⁻⁵²·S each, against
+    /// ulp(S) ≥ 2⁻²⁴·S), so they are rounded to nearest.
     #[inline(always)]
     fn dot(x: &[Self], y: &[Self]) -> Self {
         let mut s = (0.0, 0.0);
@@ -1215,10 +1241,10 @@ impl Real for Envelope {
             unbounded |= a.unbounded() | b.unbounded();
             let p = f32_product(a.ftz(), b.ftz());
             mag += pair::mx(p.0.abs(), p.1.abs());
-            s = pair::add(s, p);
+            s = (s.0 + p.0, s.1 + p.1);
         }
         let w = (x.len() as f64 + 1.0) * ulp_f32(mag);
-        let e = Self::round((dir::add(s.0, -w).0, dir::add(s.1, w).1), Acc::Exact);
+        let e = Self::round((s.0 - w, s.1 + w), Acc::Exact);
         // All products exactly 0: so is every partial sum, in any order.
         let zero = mag == 0.0;
         Envelope::new(select(zero, 0.0, e.lo), select(zero, 0.0, e.hi)).unless(unbounded)
@@ -1246,21 +1272,23 @@ impl Real for Envelope {
     /// may fall below 2⁻¹²⁶ may be flushed to zero; one that may exceed f32's range has no bound.
     fn reassociated_product(factors: &[&[Self]], inverse: &[bool]) -> Option<Vec<Self>> {
         let n = factors[0].len();
-        let (mut p, mut m) = (vec![(1.0, 1.0); n], vec![(1.0, 1.0); n]);
+        let mut chain = vec![ProductChain::ONE; n];
         for (f, &inv) in factors.iter().zip(inverse) {
-            p = if inv {
-                chain_div(&p, f)
+            chain = if inv {
+                chain_div(&chain, f)
             } else {
-                chain_mul(&p, f)
+                chain_mul(&chain, f)
             };
-            m = chain_magnitudes(&m, f, inv);
         }
         let u = 2f64.powi(-24);
         let d = inverse.iter().filter(|&&i| i).count() as i32;
         // the first factor is no multiplication
         let m_ops = inverse.iter().skip(1).filter(|&&i| !i).count() as i32;
-        let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + 2f64.powi(-50);
-        Some(product_chain_end(&p, &m, rho))
+        // slack: 2⁻⁵² for each leaf's nearest rounding of the exact product, and two more for
+        // the roundings of the widening itself
+        let slack = (factors.len() + 2) as f64 * 2f64.powi(-52);
+        let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + slack;
+        Some(product_chain_end(&chain, rho))
     }
     #[inline(always)]
     fn lt(self, o: Self) -> Tri {
@@ -1321,38 +1349,58 @@ lanes::lane_op!(
         Envelope::new(select(zero, 0.0, e.lo), select(zero, 0.0, e.hi))
     }
 );
+/// A reassociable product so far, per lane: its exact value's interval (each end rounded to
+/// nearest: a step errs by at most 2⁻⁵³ relative, which the slack of ρ covers, one 2⁻⁵² per
+/// leaf), and the least and the greatest magnitude a partial product may have (the greatest ∞
+/// where a factor leaves the product unbounded). Four f64 side by side, which a SIMD loop reads as
+/// well as a pair.
+#[derive(Clone, Copy)]
+struct ProductChain {
+    product: iv::I,
+    smallest: f64,
+    largest: f64,
+}
+
+impl ProductChain {
+    const ONE: ProductChain = ProductChain {
+        product: (1.0, 1.0),
+        smallest: 1.0,
+        largest: 1.0,
+    };
+}
+
 lanes::lane_op!(
-    fn chain_mul(p: iv::I, f: Envelope) -> iv::I {
-        pair::mul(p, f.ftz())
-    }
-);
-lanes::lane_op!(
-    fn chain_div(p: iv::I, f: Envelope) -> iv::I {
-        pair::div(p, f.ftz())
-    }
-);
-lanes::lane_op!(
-    /// The least and the greatest magnitude a partial product may have, after one more factor
-    /// (or divisor); the greatest is ∞ where the factor leaves the product unbounded.
-    fn chain_magnitudes(m: iv::I, f: Envelope; inverse: bool) -> iv::I {
+    fn chain_mul(c: ProductChain, f: Envelope) -> ProductChain {
         let (near, far) = f.magnitudes();
-        let bad_divisor = inverse & (near < F32_TINY || far > 2f64.powi(126));
-        let (small, large) = (
-            select(inverse, 1.0 / far, near),
-            select(inverse, 1.0 / near, far),
-        );
-        let largest = m.1 * pair::mx(large, 1.0);
-        (m.0 * pair::mn(small, 1.0), select(bad_divisor, INF, largest))
+        ProductChain {
+            product: f32_product(c.product, f.ftz()),
+            smallest: c.smallest * pair::mn(near, 1.0),
+            largest: c.largest * pair::mx(far, 1.0),
+        }
     }
 );
 lanes::lane_op!(
-    fn product_chain_end(p: iv::I, m: iv::I; rho: f64) -> Envelope {
+    fn chain_div(c: ProductChain, f: Envelope) -> ProductChain {
+        let (near, far) = f.magnitudes();
+        // WGSL bounds a division only for divisors of magnitude in [2⁻¹²⁶, 2¹²⁶]
+        let bad_divisor = near < F32_TINY || far > 2f64.powi(126);
+        let largest = c.largest / pair::mn(near, 1.0);
+        ProductChain {
+            product: pair::div_nearest(c.product, f.ftz()),
+            smallest: c.smallest / pair::mx(far, 1.0),
+            largest: select(bad_divisor, INF, largest),
+        }
+    }
+);
+lanes::lane_op!(
+    fn product_chain_end(c: ProductChain; rho: f64) -> Envelope {
+        let p = c.product;
         let mag = pair::mx(p.0.abs(), p.1.abs());
         let (lo, hi) = (p.0 - rho * mag, p.1 + rho * mag);
-        let flush = m.0 < F32_TINY;
+        let flush = c.smallest < F32_TINY;
         let lo = select(flush, pair::mn(lo, 0.0), lo);
         let hi = select(flush, pair::mx(hi, 0.0), hi);
-        Envelope::round((lo, hi), Acc::Exact).unless(!(m.1 <= f32::MAX as f64))
+        Envelope::round((lo, hi), Acc::Exact).unless(!(c.largest <= f32::MAX as f64))
     }
 );
 
@@ -1435,6 +1483,119 @@ mod tests {
             assert!(f32_down(v) <= v && v <= f32_up(v));
         }
         assert!(next_up(f64::NAN).is_nan() && f32_down(f64::NAN).is_nan());
+    }
+
+    /// Random f64 values of moderate size (|x| in [2⁻⁶⁰, 2⁴⁰] or 0), every significand bit
+    /// random: where the directed operations' residuals are exact.
+    fn moderate(n: usize, seed: u64) -> Vec<f64> {
+        let mut x = seed;
+        (0..n)
+            .map(|_| {
+                x ^= x << 13;
+                x ^= x >> 7;
+                x ^= x << 17;
+                if x % 17 == 0 {
+                    return 0.0;
+                }
+                let m = 1.0 + (x >> 12) as f64 / (1u64 << 52) as f64;
+                let e = ((x >> 4) % 100) as i32 - 60;
+                let s = if x & 1 == 1 { -1.0 } else { 1.0 };
+                s * m * 2f64.powi(e)
+            })
+            .collect()
+    }
+
+    /// A sum checked in exact integer arithmetic: values that are multiples of 2⁻⁶⁰ below 2⁴⁰
+    /// add exactly in i128 (and so do the f64 ends around a sum of at least 2⁻⁷, whose ULP is a
+    /// multiple of 2⁻⁶⁰).
+    #[test]
+    fn directed_sums_bracket_the_exact_sum_tightly() {
+        let xs = moderate(40_000, 0x243F_6A88_85A3_08D3);
+        let fixed = |v: f64| -> Option<i128> {
+            let k = v * 2f64.powi(60);
+            (k.fract() == 0.0 && k.abs() < 2f64.powi(120)).then_some(k as i128)
+        };
+        let mut checked = 0;
+        for w in xs.chunks(2) {
+            let (a, b) = (w[0], w[1]);
+            let (Some(ka), Some(kb)) = (fixed(a), fixed(b)) else {
+                continue;
+            };
+            let (down, up) = dir::add(a, b);
+            let exact = ka + kb;
+            if (a + b).abs() < 2f64.powi(-7) {
+                continue;
+            }
+            let (kd, ku) = (fixed(down).unwrap(), fixed(up).unwrap());
+            assert!(
+                kd <= exact && exact <= ku,
+                "{a:e} + {b:e}: [{down:e}, {up:e}]"
+            );
+            assert!(
+                up == down || up == down.next_up(),
+                "{a:e} + {b:e}: not adjacent"
+            );
+            assert_eq!(down == up, kd == exact, "{a:e} + {b:e}: exactness");
+            checked += 1;
+        }
+        // the seed is fixed: about 5,400 of the 20,000 pairs qualify
+        assert!(checked > 4_000, "only {checked} sums checked");
+    }
+
+    /// Products, quotients and square roots checked by the sign of an FMA residual (a single
+    /// rounding keeps the sign of the exact value, which is representable-or-not independently of
+    /// how `dir` found its ends).
+    #[test]
+    fn directed_products_quotients_and_roots_bracket_the_exact_value_tightly() {
+        let xs = moderate(40_000, 0x1319_8A2E_0370_7344);
+        for w in xs.chunks(2) {
+            let (a, b) = (w[0], w[1]);
+            let (down, up) = dir::mul(a, b);
+            assert!(
+                a.mul_add(b, -down) >= 0.0 && a.mul_add(b, -up) <= 0.0,
+                "{a:e}·{b:e}"
+            );
+            assert!(
+                up == down || up == down.next_up(),
+                "{a:e}·{b:e}: not adjacent"
+            );
+            assert_eq!(down == up, a.mul_add(b, -(a * b)) == 0.0, "{a:e}·{b:e}");
+            if b != 0.0 {
+                let (down, up) = dir::div(a, b);
+                // down ≤ a/b ≤ up, multiplied through by b (which flips for b < 0)
+                let (r_down, r_up) = (down.mul_add(b, -a), up.mul_add(b, -a));
+                if b > 0.0 {
+                    assert!(
+                        r_down <= 0.0 && r_up >= 0.0,
+                        "{a:e}/{b:e}: [{down:e}, {up:e}]"
+                    );
+                } else {
+                    assert!(
+                        r_down >= 0.0 && r_up <= 0.0,
+                        "{a:e}/{b:e}: [{down:e}, {up:e}]"
+                    );
+                }
+                assert!(
+                    up == down || up == down.next_up(),
+                    "{a:e}/{b:e}: not adjacent"
+                );
+            }
+            let r = a.abs();
+            let (down, up) = dir::sqrt(r);
+            assert!(
+                down.mul_add(down, -r) <= 0.0 && up.mul_add(up, -r) >= 0.0,
+                "√{r:e}"
+            );
+            assert!(up == down || up == down.next_up(), "√{r:e}: not adjacent");
+        }
+        // exact results stay exact: 1·1, 6/3, √4, and 0 times anything
+        assert_eq!(dir::mul(1.0, 1.0), (1.0, 1.0));
+        assert_eq!(dir::div(6.0, 3.0), (2.0, 2.0));
+        assert_eq!(dir::sqrt(4.0), (2.0, 2.0));
+        assert_eq!(dir::mul(0.0, 3.7), (0.0, 0.0));
+        // and one that is not: 1/3 lies strictly between its ends
+        let (d, u) = dir::div(1.0, 3.0);
+        assert!(d < u && 3.0f64.mul_add(d, -1.0) < 0.0 && 3.0f64.mul_add(u, -1.0) > 0.0);
     }
 
     #[test]

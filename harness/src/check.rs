@@ -134,30 +134,70 @@ pub fn prepare(kernel: Kernel, program: &Program, gpu: &Gpu) -> Result<Prepared,
 /// The cases where the kernel is defined, their f32 arguments flattened, and whether each lies
 /// in the kernel's documented domain.
 pub struct Arguments {
-    pub kept: Vec<Phys>,
+    /// Which of the cases are inside the kernel's defined domain (their indices, in order): the
+    /// rows of `args` belong to these.
+    pub kept: Vec<usize>,
     pub args: Vec<f32>,
     pub in_domain: Vec<bool>,
     /// Each case's scene white (Kernel::white).
     pub white: Vec<f64>,
 }
 
+/// The f32 arguments of the cases inside the kernel's defined domain. Each case's geometry takes
+/// a handful of libm calls: chunks of cases run on every core, and join in order.
 pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> Arguments {
-    let mut a = Arguments {
-        kept: Vec::with_capacity(cases.len()),
-        args: Vec::with_capacity(cases.len() * kernel.in_stride()),
-        in_domain: Vec::with_capacity(cases.len()),
-        white: Vec::with_capacity(cases.len()),
+    let empty = |m: usize| Arguments {
+        kept: Vec::with_capacity(m),
+        args: Vec::with_capacity(m * kernel.in_stride()),
+        in_domain: Vec::with_capacity(m),
+        white: Vec::with_capacity(m),
     };
-    for p in cases {
-        let g = geometry(p);
-        if (kernel.defined.contains)(p, &g) {
-            a.kept.push(*p);
-            a.args.extend((kernel.args)(&g));
-            a.in_domain.push((kernel.domain.contains)(p, &g));
-            a.white.push((kernel.white)(&g));
-        }
+    let parts: Vec<Arguments> = cases
+        .par_chunks(CPU_CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| {
+            let mut a = empty(chunk.len());
+            for (i, p) in chunk.iter().enumerate() {
+                let g = geometry(p);
+                if (kernel.defined.contains)(p, &g) {
+                    a.kept.push(c * CPU_CHUNK + i);
+                    a.args.extend((kernel.args)(&g));
+                    a.in_domain.push((kernel.domain.contains)(p, &g));
+                    a.white.push((kernel.white)(&g));
+                }
+            }
+            a
+        })
+        .collect();
+    Arguments {
+        kept: concat(parts.iter().map(|p| &p.kept[..])),
+        args: concat(parts.iter().map(|p| &p.args[..])),
+        in_domain: concat(parts.iter().map(|p| &p.in_domain[..])),
+        white: concat(parts.iter().map(|p| &p.white[..])),
     }
-    a
+}
+
+/// The parts one after the other, each copied into its place by a thread of its own: a serial
+/// `extend` of a batch's worth of values costs more than computing them did.
+fn concat<'a, T: Copy + Send + Sync + 'a>(parts: impl Iterator<Item = &'a [T]>) -> Vec<T> {
+    let parts: Vec<&[T]> = parts.collect();
+    let len = parts.iter().map(|p| p.len()).sum();
+    let mut out = Vec::with_capacity(len);
+    let mut rest = &mut out.spare_capacity_mut()[..len];
+    let mut places = Vec::with_capacity(parts.len());
+    for p in &parts {
+        let (here, after) = rest.split_at_mut(p.len());
+        places.push(here);
+        rest = after;
+    }
+    places.into_par_iter().zip(parts).for_each(|(d, s)| {
+        for (d, &s) in d.iter_mut().zip(s) {
+            d.write(s);
+        }
+    });
+    // SAFETY: the places tile 0..len, and each was written in full from a part of its length.
+    unsafe { out.set_len(len) };
+    out
 }
 
 /// CPU results of a batch, component-major per case: envelope and interval of the WGSL, and the
@@ -307,52 +347,83 @@ pub fn cpu_side_with(
     n: usize,
     resources: Option<&Resources>,
 ) -> Result<CpuResults, String> {
+    use std::mem::MaybeUninit;
     let stride = reflected.in_stride();
     let out_w = reflected.out_stride();
-    let chunks: Vec<(usize, usize)> = (0..n)
-        .step_by(CPU_CHUNK)
-        .map(|s| (s, CPU_CHUNK.min(n - s)))
-        .collect();
-    let parts: Result<Vec<_>, String> = chunks
-        .par_iter()
-        .map(|&(s, m)| {
+    let len = n * out_w;
+    let mut r = CpuResults {
+        envelope: Vec::with_capacity(len),
+        math: Vec::with_capacity(len),
+        reference: Vec::with_capacity(len),
+        reference_value: Vec::with_capacity(len),
+    };
+    // Each chunk writes its rows straight into the results, on the thread that computed them:
+    // nothing is joined or copied afterwards.
+    let rows = CPU_CHUNK * out_w;
+    let write = |dst: &mut [MaybeUninit<f64>], src: &[f64]| {
+        for (d, &s) in dst.iter_mut().zip(src) {
+            d.write(s);
+        }
+    };
+    r.envelope.spare_capacity_mut()[..len]
+        .par_chunks_mut(rows)
+        .zip(r.math.spare_capacity_mut()[..len].par_chunks_mut(rows))
+        .zip(r.reference.spare_capacity_mut()[..len].par_chunks_mut(rows))
+        .zip(r.reference_value.spare_capacity_mut()[..len].par_chunks_mut(rows))
+        .enumerate()
+        .try_for_each(|(c, (((env_out, math_out), ref_out), value_out))| {
+            let (s, m) = (c * CPU_CHUNK, env_out.len() / out_w);
             let a = &args[s * stride..(s + m) * stride];
             let env = interpret_with::<Envelope>(program, reflected, a, m, resources)?;
             let math = interpret_with::<Interval>(program, reflected, a, m, resources)?;
-            let mut reference = Vec::with_capacity(m * out_w);
-            let mut value = Vec::with_capacity(m * out_w);
             for i in 0..m {
                 let row = &a[i * stride..(i + 1) * stride];
+                let out = i * out_w..(i + 1) * out_w;
                 let p = reference_value(kernel, row, resources);
                 // Correctness asks whether the WGSL's tight interval overlaps the reference's. The
                 // reference's f64 value lies inside the reference's interval (tests/reference.rs),
                 // so where it also lies inside the WGSL's, they overlap, and that point stands for
                 // the reference's interval; elsewhere the interval is computed.
-                let math_i = &math[i * out_w..(i + 1) * out_w];
-                if kernel.sampled.is_some() && resources.is_some() {
+                let math_i = &math[out.clone()];
+                let reference = if kernel.sampled.is_some() && resources.is_some() {
                     // the twin is f64 only: its interval is its value, padded
-                    reference.extend(sampled_interval(&p));
+                    sampled_interval(&p)
                 } else if p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi) {
-                    reference.extend(p.iter().map(|&p| Interval { lo: p, hi: p }));
+                    p.iter().map(|&p| Interval { lo: p, hi: p }).collect()
                 } else {
-                    reference.extend(reference_interval(kernel, row, resources));
+                    reference_interval(kernel, row, resources)
+                };
+                if p.len() != out_w || reference.len() != out_w {
+                    return Err(format!(
+                        "{}'s reference returned {} values for {out_w} outputs",
+                        kernel.name,
+                        p.len()
+                    ));
                 }
-                value.extend(p);
+                for (d, s) in ref_out[out.clone()].iter_mut().zip(reference) {
+                    d.write(s);
+                }
+                write(&mut value_out[out], &p);
             }
-            Ok((env, math, reference, value))
-        })
-        .collect();
-    let mut r = CpuResults {
-        envelope: Vec::with_capacity(n * out_w),
-        math: Vec::with_capacity(n * out_w),
-        reference: Vec::with_capacity(n * out_w),
-        reference_value: Vec::with_capacity(n * out_w),
-    };
-    for (e, m, f, v) in parts? {
-        r.envelope.extend(e);
-        r.math.extend(m);
-        r.reference.extend(f);
-        r.reference_value.extend(v);
+            for (d, &s) in env_out.iter_mut().zip(&env) {
+                d.write(s);
+            }
+            for (d, &s) in math_out.iter_mut().zip(&math) {
+                d.write(s);
+            }
+            // every chunk fills its whole share of each result, or the call fails
+            if env.len() != env_out.len() || math.len() != math_out.len() {
+                return Err("the interpretation returned the wrong number of values".to_string());
+            }
+            Ok::<(), String>(())
+        })?;
+    // SAFETY: every chunk of all four spare capacities was written in full above (the chunks
+    // cover 0..len, and each one checked its lengths or failed the call, which returns early).
+    unsafe {
+        r.envelope.set_len(len);
+        r.math.set_len(len);
+        r.reference.set_len(len);
+        r.reference_value.set_len(len);
     }
     Ok(r)
 }
@@ -375,31 +446,41 @@ pub fn run_batch(
     if n == 0 {
         return Ok(vec![]);
     }
-    let out = p.run_gpu(gpu, &args, n);
+    // The GPU works while the CPU side does: lavapipe's threads fill the cores' idle moments.
     let resources = p.resources(gpu);
-    let cpu = cpu_side_with(
-        program,
-        &p.reflected,
-        &p.kernel,
-        &args,
-        n,
-        resources.as_ref(),
-    )?;
-    let (si, so) = (p.reflected.in_stride(), p.reflected.out_stride());
-    let mut verdicts = Vec::with_capacity(n);
-    for i in 0..n {
-        let r = i * so..(i + 1) * so;
-        let v = judge(
-            &out[r.clone()],
-            &cpu.envelope[r.clone()],
-            &cpu.math[r.clone()],
-            &cpu.reference[r.clone()],
-            &cpu.reference_value[r.clone()],
-            p.kernel.budget,
-            in_domain[i],
-            white[i],
-            p.kernel.relative_to_length,
+    let (out, cpu) = std::thread::scope(|s| {
+        let on_gpu = s.spawn(|| p.run_gpu(gpu, &args, n));
+        let cpu = cpu_side_with(
+            program,
+            &p.reflected,
+            &p.kernel,
+            &args,
+            n,
+            resources.as_ref(),
         );
+        (on_gpu.join().expect("the GPU thread panicked"), cpu)
+    });
+    let cpu = cpu?;
+    let (si, so) = (p.reflected.in_stride(), p.reflected.out_stride());
+    let verdicts: Vec<Verdict> = (0..n)
+        .into_par_iter()
+        .map(|i| {
+            let r = i * so..(i + 1) * so;
+            judge(
+                &out[r.clone()],
+                &cpu.envelope[r.clone()],
+                &cpu.math[r.clone()],
+                &cpu.reference[r.clone()],
+                &cpu.reference_value[r],
+                p.kernel.budget,
+                in_domain[i],
+                white[i],
+                p.kernel.relative_to_length,
+            )
+        })
+        .collect();
+    for (i, &v) in verdicts.iter().enumerate() {
+        let r = i * so..(i + 1) * so;
         stats.add(
             || CaseRecord {
                 args: args[i * si..(i + 1) * si].to_vec(),
@@ -422,7 +503,6 @@ pub fn run_batch(
             },
             &v,
         );
-        verdicts.push(v);
     }
     Ok(verdicts)
 }
