@@ -87,7 +87,9 @@ fn rectangle_light_illuminance_mc(n: vec3<f32>, to_light: vec3<f32>, right: vec3
 fn tube_light_illuminance_mc(n: vec3<f32>, p0: vec3<f32>, p1: vec3<f32>, radius: f32, luminance: f32, strata: f32, u0: f32, u1: f32) -> f32 {
     let along = p1 - p0;
     let sqr_length = dot(along, along);
-    let w = select(vec3<f32>(0.0, 0.0, 1.0), along * inverseSqrt(max(sqr_length, 1e-30)), sqr_length > 0.0);
+    // The axis; below a length of 1e-15 the capsule is a sphere, whose frame is arbitrary (and
+    // along * inverseSqrt(1e-30) would not be a unit vector).
+    let w = select(vec3<f32>(0.0, 0.0, 1.0), along * inverseSqrt(max(sqr_length, 1e-30)), sqr_length > 1e-30);
     let t1 = orthonormal_tangent(w);
     let t2 = cross(w, t1);
     var body = 0.0;

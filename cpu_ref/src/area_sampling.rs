@@ -135,8 +135,9 @@ pub fn tube_light_illuminance_mc<R: Real>(
     let len2 = dot(along, along);
     let len = len2.sqrt();
     let unit = along.scale(R::one() / len.max(R::c(1e-300)));
+    // below a length of 1e-15 the capsule is a sphere: its frame is arbitrary, and z is taken
     let w = Vec3::select(
-        len2.gt(R::zero()),
+        len2.gt(R::c(1e-30)),
         unit,
         Vec3::new(R::zero(), R::zero(), R::one()),
     );
