@@ -33,12 +33,11 @@ pub fn isa() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
             use std::arch::is_x86_feature_detected as has;
-            if has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
-                if has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt") {
-                    return Isa::Avx512;
-                }
+            let avx2 = has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt");
+            if avx2 && has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
+                return Isa::Avx512;
             }
-            if has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt") {
+            if avx2 {
                 return Isa::Avx2;
             }
         }
@@ -102,10 +101,14 @@ macro_rules! lane_op {
             ($($a:ident: $ta:ty),+ $(; $($p:ident: $tp:ty),+)?) -> $out:ty $body:block
     ) => {
         $(#[$m])*
+        // a vector of four components dotted with another is eight columns
+        #[allow(clippy::too_many_arguments)]
         $vis fn $name $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
             #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
             fn lane $(<$R: $bound>)? ($($a: $ta),+ $($(, $p: $tp)+)?) -> $out $body
             #[inline(always)]
+            #[allow(clippy::too_many_arguments)]
             fn all $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
                 let n = $crate::lanes::common_len(&[$($a.len()),+]);
                 $(let $a = &$a[..n];)+
@@ -121,10 +124,12 @@ macro_rules! lane_op {
             #[cfg(target_arch = "x86_64")]
             {
                 #[target_feature(enable = "avx512f,avx512dq,avx512vl,avx512bw,avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+                #[allow(clippy::too_many_arguments)]
                 fn wide $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
                     all($($a),+ $($(, $p)+)?)
                 }
                 #[target_feature(enable = "avx2,fma,bmi1,bmi2,lzcnt,popcnt")]
+                #[allow(clippy::too_many_arguments)]
                 fn narrow $(<$R: $bound>)? ($($a: &[$ta]),+ $($(, $p: $tp)+)?) -> Vec<$out> {
                     all($($a),+ $($(, $p)+)?)
                 }
@@ -345,7 +350,7 @@ mod tests {
         for _ in 0..n {
             let r = next();
             let pick = |r: u64| -> f32 {
-                if r % 5 == 0 {
+                if r.is_multiple_of(5) {
                     special[(r >> 8) as usize % special.len()]
                 } else {
                     // a random f32 with exponent in a wide range

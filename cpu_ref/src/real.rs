@@ -19,6 +19,10 @@
 //! that may be 0, log of a value that may be ≤ 0, pow of a base that may be ≤ 0, acos outside
 //! [-1, 1], an overflow, a NaN input). It is then `[-∞, +∞]`.
 
+// A negated comparison (`!(x >= 0.0)`) is true for NaN as well: that is how an undefined value
+// becomes indeterminate here without a branch.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 use crate::lanes;
 use std::fmt::Debug;
 use std::ops::{Add, Div, Mul, Neg, Sub};
@@ -336,8 +340,8 @@ point_real!(f32, "f32");
 const INF: f64 = f64::INFINITY;
 
 // The roundings below are written without data-dependent branches: over a batch of random cases
-// a branch on which way a value rounds is mispredicted half the time. Without them the envelope
-// interpretation of brdf_standard is a fifth faster (`pbrcheck bench throughput`).
+// a branch on which way a value rounds is mispredicted half the time, and a loop of selects over
+// a column is SIMD code (`crate::lanes`).
 
 /// `if c { a } else { b }` by masking the bits.
 #[inline(always)]
@@ -418,7 +422,7 @@ mod dir {
         let q = a / b;
         // a = q·b + r: the exact quotient is q + r/b, above q where r and b share a sign
         let r = (-q).mul_add(b, a);
-        let nonzero = r < 0.0 || r > 0.0;
+        let nonzero = r.abs() > 0.0; // and not NaN
         let above = nonzero && ((r > 0.0) == (b > 0.0));
         let tiny = a != 0.0
             && (q.abs() < TINY || a.abs() < TINY || b.abs() < TINY || b.abs() > 1.0 / TINY);
@@ -529,10 +533,10 @@ mod pair {
     }
 }
 
-/// Exact-real interval operations on (lo, hi), computed in f64 and rounded outward (by one f64 ULP
-/// where the rounding erred inward, or libm's allowance), so the returned interval contains the
-/// exact result. Returns an indeterminate interval where
-/// the operation is undefined somewhere on the input.
+/// The interval operations that go through libm (exp, log, pow, the trigonometry), computed in
+/// f64 and rounded outward by libm's allowance so that the returned interval contains the exact
+/// result, and indeterminate where the operation is undefined somewhere on the input; and the
+/// comparisons, hulls and selects both interval types share. (+, −, ×, ÷ and √ are `pair`'s.)
 mod iv {
     use super::*;
 
@@ -1494,7 +1498,7 @@ mod tests {
                 x ^= x << 13;
                 x ^= x >> 7;
                 x ^= x << 17;
-                if x % 17 == 0 {
+                if x.is_multiple_of(17) {
                     return 0.0;
                 }
                 let m = 1.0 + (x >> 12) as f64 / (1u64 << 52) as f64;

@@ -2,6 +2,7 @@
 //! catalog, and the derivation of a kernel's f32 arguments from them.
 #![allow(non_snake_case)]
 
+use cpu_ref::truth::sampling::Rng;
 use proptest::prelude::*;
 use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
@@ -333,7 +334,7 @@ pub enum Part {
 
 /// A parameter's distribution: arms weighed as `prop_oneof!` weighs them. Each is written once
 /// and read two ways: [`Mix::strategy`] is proptest's strategy (with its shrinking, for the
-/// tests), and [`Mix::draw`] draws from it directly (the CLI's millions of cases, where building
+/// tests), and [`Mix::draw`] draws from it directly with SplitMix64 (the CLI's millions of cases, where building
 /// proptest's value trees would cost several times more than checking the case).
 #[derive(Clone)]
 pub struct Mix(Vec<(u32, Part)>);
@@ -366,7 +367,7 @@ impl Mix {
             .collect();
         proptest::strategy::Union::new_weighted(arms).boxed()
     }
-    pub fn draw(&self, rng: &mut SplitMix64) -> f64 {
+    pub fn draw(&self, rng: &mut Rng) -> f64 {
         let total: u32 = self.0.iter().map(|a| a.0).sum();
         let mut k = rng.below(total);
         let mut part = self.0[0].1;
@@ -380,45 +381,16 @@ impl Mix {
         match part {
             Part::Uniform { lo, hi, closed } => {
                 let u = if closed {
-                    rng.closed_unit()
+                    rng.closed_uniform()
                 } else {
-                    rng.unit()
+                    rng.uniform()
                 };
                 // rounding could carry lo + (hi − lo)·u past hi
                 (lo + (hi - lo) * u).clamp(lo, hi)
             }
-            Part::Mapped { lo, hi, f } => f((lo + (hi - lo) * rng.unit()).min(hi.next_down())),
+            Part::Mapped { lo, hi, f } => f((lo + (hi - lo) * rng.uniform()).min(hi.next_down())),
             Part::Just(x) => x,
         }
-    }
-}
-
-/// SplitMix64 (Steele, Lea & Flood, "Fast splittable pseudorandom number generators", OOPSLA
-/// 2014): the direct draws' generator, seeded per block of cases.
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub fn new(seed: u64) -> Self {
-        SplitMix64(seed)
-    }
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform over [0, 1), on the 2⁻⁵³ grid.
-    fn unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * 2f64.powi(-53)
-    }
-    /// Uniform over [0, 1], both ends included.
-    fn closed_unit(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 / ((1u64 << 53) - 1) as f64
-    }
-    /// Uniform over 0..n (Lemire's multiply-shift; its bias is below n/2⁶⁴).
-    fn below(&mut self, n: u32) -> u32 {
-        ((self.next_u64() as u128 * n as u128) >> 64) as u32
     }
 }
 
@@ -608,8 +580,7 @@ pub fn sample(n: usize, seed: u64) -> Vec<Phys> {
         .par_iter()
         .flat_map_iter(|&b| {
             // each block's own stream: the seed and the block number mixed through SplitMix64
-            let mut rng =
-                SplitMix64::new(SplitMix64::new(seed ^ (b as u64).rotate_left(32)).next_u64());
+            let mut rng = Rng::new(Rng::new(seed ^ (b as u64).rotate_left(32)).next_u64());
             let m = BLOCK.min(n - b * BLOCK);
             let mut x = vec![0.0; parts.len()];
             (0..m)
@@ -755,7 +726,7 @@ mod tests {
     fn direct_draws_and_proptest_values_share_each_distribution() {
         let n = 20_000;
         let mut runner = TestRunner::deterministic();
-        let mut rng = SplitMix64::new(5);
+        let mut rng = Rng::new(5);
         for (k, mix) in phys_parts().iter().enumerate() {
             let strategy = mix.strategy();
             let drawn: Vec<f64> = (0..n).map(|_| mix.draw(&mut rng)).collect();

@@ -1303,15 +1303,6 @@ fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val
     })
 }
 
-trait IntoVal<R> {
-    fn into_val(self) -> Val<R>;
-}
-impl<R> IntoVal<R> for Vec<Vec<R>> {
-    fn into_val(self) -> Val<R> {
-        Val::F(self)
-    }
-}
-
 fn floats<R>(v: &Val<R>, span: Option<u32>) -> Res<&Vec<Vec<R>>> {
     match v {
         Val::F(c) => Ok(c),
@@ -1449,11 +1440,10 @@ fn math<'v, R: Real>(
         }
         Mf::SmoothStep => {
             // Inherited from t * t * (3 − 2t), t = clamp((x − low) / (high − low), 0, 1).
-            zip3_cols(a, need(b)?, need(c)?, |lo, hi, x| {
+            Val::F(zip3_cols(a, need(b)?, need(c)?, |lo, hi, x| {
                 let t = ((x - lo) / (hi - lo)).saturate();
                 t * t * (R::c(3.0) - R::c(2.0) * t)
-            })
-            .into_val()
+            }))
         }
         Mf::Dot => Val::F(vec![lanes_dot(a, need(b)?, span)?]),
         Mf::Length => Val::F(vec![lanes::sqrt(&lanes_sum_of_squares(a, span)?)]),
@@ -1477,7 +1467,7 @@ fn math<'v, R: Real>(
             // e1 − 2 dot(e2, e1) e2
             let b = need(b)?;
             let d = vec![lanes_dot(b, a, span)?];
-            zip3_cols(a, b, &d, |e1, e2, d| e1 - R::c(2.0) * d * e2).into_val()
+            Val::F(zip3_cols(a, b, &d, |e1, e2, d| e1 - R::c(2.0) * d * e2))
         }
         other => return unsupported(format!("the built-in {other:?}"), span),
     })

@@ -25,6 +25,14 @@ impl Rng {
     pub fn uniform(&mut self) -> f64 {
         (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
+    /// Uniform in [0, 1], both ends included.
+    pub fn closed_uniform(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / ((1u64 << 53) - 1) as f64
+    }
+    /// Uniform over 0..n (Lemire's multiply-shift; its bias is below n/2⁶⁴).
+    pub fn below(&mut self, n: u32) -> u32 {
+        ((self.next_u64() as u128 * n as u128) >> 64) as u32
+    }
 }
 
 /// Two unit vectors completing w to an orthonormal frame (Duff et al. 2017).
