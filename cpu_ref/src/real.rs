@@ -572,8 +572,14 @@ mod iv {
             (l, h)
         }
     }
+    #[inline(always)]
     pub fn indet(a: I) -> bool {
         !(a.0.is_finite() && a.1.is_finite())
+    }
+    /// `a`, or the indeterminate interval where `bad`: one select per end, no branch.
+    #[inline(always)]
+    pub fn unless(a: I, bad: bool) -> I {
+        (select(bad, -INF, a.0), select(bad, INF, a.1))
     }
     #[inline(always)]
     pub fn min(a: I, b: I) -> I {
@@ -754,12 +760,12 @@ impl Interval {
     /// Without a bound: an infinite or NaN end.
     #[inline(always)]
     fn unbounded(self) -> bool {
-        !(self.lo > -INF && self.hi < INF)
+        iv::indet(self.i())
     }
-    /// `self`, or the indeterminate interval where `bad`: one select per end, no branch.
+    /// `self`, or the indeterminate interval where `bad`.
     #[inline(always)]
     fn unless(self, bad: bool) -> Self {
-        Interval::new(select(bad, -INF, self.lo), select(bad, INF, self.hi))
+        Interval::of(iv::unless(self.i(), bad))
     }
     #[inline(always)]
     fn bin(self, o: Self, f: fn(iv::I, iv::I) -> iv::I) -> Self {
@@ -803,12 +809,13 @@ impl Envelope {
     /// The indeterminate envelope: the only one with an infinite (or NaN) end.
     #[inline(always)]
     fn unbounded(self) -> bool {
-        !(self.lo > -INF && self.hi < INF)
+        iv::indet(self.i())
     }
-    /// `self`, or INDETERMINATE where `bad`: one select per end, no branch.
+    /// `self`, or INDETERMINATE where `bad`.
     #[inline(always)]
     fn unless(self, bad: bool) -> Self {
-        Envelope::new(select(bad, -INF, self.lo), select(bad, INF, self.hi))
+        let (lo, hi) = iv::unless(self.i(), bad);
+        Envelope::new(lo, hi)
     }
 
     /// Round an exact result interval to the f32 results WGSL allows. No branch: every case is
