@@ -179,6 +179,17 @@ fn dot(a: [f32; 3], b: [f32; 3]) -> f32 {
 }
 
 pub fn geometry(p: &Phys) -> Geometry {
+    with_surface(p, light_geometry(&p.light))
+}
+
+/// The surface's part of the geometry alone, the light's left at zero: for a kernel that takes
+/// no light (`Kernel::lit`).
+pub fn surface_geometry(p: &Phys) -> Geometry {
+    with_surface(p, Geometry::ZERO)
+}
+
+/// The surface's part of the geometry over `rest`.
+fn with_surface(p: &Phys, rest: Geometry) -> Geometry {
     let f = |x: f64| x as f32;
     let n = [0.0f32, 0.0, 1.0];
     let v = [f(p.theta_v.sin()), 0.0, f(p.theta_v.cos())];
@@ -225,7 +236,7 @@ pub fn geometry(p: &Phys) -> Geometry {
         base_color: [f(p.base_color[0]), f(p.base_color[1]), f(p.base_color[2])],
         metallic: f(p.metallic),
         reflectance: f(p.reflectance),
-        ..light_geometry(&p.light)
+        ..rest
     }
 }
 

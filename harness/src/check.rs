@@ -1,7 +1,7 @@
 //! Running kernels: one batch of cases on the GPU, through the interpreter (f32 envelope and
 //! tight interval of the WGSL) and through the reference, and the verdicts of each case.
 
-use crate::cases::{geometry, Phys};
+use crate::cases::{geometry, surface_geometry, Phys};
 use crate::dispatch::GpuKernel;
 use crate::gpu::Gpu;
 use crate::interp::{Filter, Interp, Resources, Val};
@@ -158,7 +158,11 @@ pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> Arguments {
         .map(|(c, chunk)| {
             let mut a = empty(chunk.len());
             for (i, p) in chunk.iter().enumerate() {
-                let g = geometry(p);
+                let g = if kernel.lit {
+                    geometry(p)
+                } else {
+                    surface_geometry(p)
+                };
                 if (kernel.defined.contains)(p, &g) {
                     a.kept.push(c * CPU_CHUNK + i);
                     a.args.extend((kernel.args)(&g));

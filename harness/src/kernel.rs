@@ -143,6 +143,11 @@ pub struct Kernel {
     /// direction, since a fetch or a dot product sees the angle it turns by, not a small
     /// component's own digits; for parts of one albedo, since what is used is their sum.
     pub relative_to_length: bool,
+    /// Whether its arguments, domains or white read the light's part of the geometry. A kernel
+    /// that does not is given the surface's part alone (`cases::surface_geometry`: a dozen libm
+    /// calls fewer per case); tests/kernels.rs holds each such kernel to the same values with the
+    /// light's part as without it.
+    pub lit: bool,
 }
 
 impl Kernel {
@@ -163,6 +168,13 @@ impl Kernel {
         sampled: None,
         signed: false,
         relative_to_length: false,
+        lit: true,
+    };
+
+    /// The defaults, for a kernel that takes no light (a BRDF term, image based lighting).
+    pub const UNLIT: Kernel = Kernel {
+        lit: false,
+        ..Kernel::DEFAULTS
     };
 
     pub fn signature(&self) -> String {
@@ -258,4 +270,45 @@ pub fn registry() -> Vec<Kernel> {
 
 pub fn find(name: &str) -> Option<Kernel> {
     registry().into_iter().find(|k| k.name == name)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cases::{catalog, geometry, light_catalog, sample, surface_geometry};
+
+    /// A kernel that takes no light is given the surface's geometry alone (`Kernel::lit`): its
+    /// arguments, domains and white must then be exactly what the whole geometry gives, on both
+    /// catalogs and 20,000 random cases. A kernel that read the light while marked unlit would
+    /// see zeros there and differ.
+    #[test]
+    fn an_unlit_kernel_reads_nothing_of_the_light() {
+        let mut cases = catalog();
+        cases.extend(light_catalog());
+        cases.extend(sample(20_000, 17));
+        let unlit: Vec<Kernel> = registry().into_iter().filter(|k| !k.lit).collect();
+        assert!(unlit.len() >= 20, "only {} unlit kernels", unlit.len());
+        for k in &unlit {
+            for p in &cases {
+                let (whole, surface) = (geometry(p), surface_geometry(p));
+                let name = k.name;
+                assert_eq!((k.args)(&whole), (k.args)(&surface), "{name}: arguments");
+                assert_eq!(
+                    (k.defined.contains)(p, &whole),
+                    (k.defined.contains)(p, &surface),
+                    "{name}: defined"
+                );
+                assert_eq!(
+                    (k.domain.contains)(p, &whole),
+                    (k.domain.contains)(p, &surface),
+                    "{name}: domain"
+                );
+                assert_eq!(
+                    (k.white)(&whole).to_bits(),
+                    (k.white)(&surface).to_bits(),
+                    "{name}: white"
+                );
+            }
+        }
+    }
 }

@@ -25,7 +25,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 contains: |p, _| p.perceptual_roughness >= D_GGX_PLAIN_FLOOR,
                 describe: "r ≥ 0.17783 (10^-0.75): below it 1 − ⟨n·h⟩² cancels at the peak (see D_GGX_Lagrange)",
             },
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "D_GGX_Lagrange",
@@ -35,7 +35,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             args: |g| cat(&[&[g.NoH], &g.NxH, &[g.a]]),
             twin: twin!(|a| D_GGX_Lagrange(a[0], v3(a, 1), a[4])),
             domain: ABOVE_FLOOR,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "V_SmithGGXCorrelated",
@@ -45,7 +45,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             args: |g| vec![g.NoV_guarded, g.NoL, g.a],
             twin: twin!(|a| V_SmithGGXCorrelated(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "V_SmithGGXCorrelatedFast",
@@ -56,7 +56,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             twin: twin!(|a| V_SmithGGXCorrelatedFast(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
             approximates: Some("V_SmithGGXCorrelated"),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "F_Schlick",
@@ -65,7 +65,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: V,
             args: |g| cat(&[&g.f0, &[g.f90, g.LoH]]),
             twin: twin!(|a| F_Schlick(v3(a, 0), a[3], a[4])),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "F_Schlick_pow",
@@ -78,7 +78,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 contains: |_, g| g.LoH < 1.0,
                 describe: "u < 1: WGSL bounds pow(x, y) only for x > 0",
             },
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "Fd_Lambert",
@@ -87,7 +87,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: F,
             args: |_| vec![],
             twin: twin!(|a| Fd_Lambert::<R>()),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "Fd_Burley",
@@ -101,7 +101,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: F,
             args: |g| vec![g.NoV_guarded, g.NoL, g.LoH, g.r],
             twin: twin!(|a| Fd_Burley(a[0], a[1], a[2], a[3])),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "f0_from_reflectance",
@@ -110,7 +110,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: F,
             args: |g| vec![g.reflectance],
             twin: twin!(|a| f0_from_reflectance(a[0])),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "f0_from_ior",
@@ -123,7 +123,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 contains: |p, _| p.ior > 1.0,
                 describe: "ior > 1: at ior = 1 f0 is 0 and (ior − 1) has no relative precision",
             },
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "f90_micro_occlusion",
@@ -132,7 +132,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: F,
             args: |g| g.f0.to_vec(),
             twin: twin!(|a| f90_micro_occlusion(v3(a, 0))),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "brdf_standard",
@@ -165,7 +165,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 a[13],
                 a[14]
             )),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
     ]
 }

@@ -171,7 +171,7 @@ const fn split_sum_kernel(name: &'static str, twin: SampledTwin) -> Kernel {
         args: split_sum_args,
         sampled: Some(split_sum_textures(twin)),
         domain: FILTERED,
-        ..Kernel::DEFAULTS
+        ..Kernel::UNLIT
     }
 }
 
@@ -187,7 +187,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             twin: twin!(|a| specular_dominant_direction(v3(a, 0), v3(a, 3), a[6])),
             relative_to_length: true,
             signed: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "prefiltered_lod",
@@ -197,7 +197,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             // Chains of 1 to 8 levels (a 128-px cube's full chain), varied with the case.
             args: |g| vec![g.r, 1.0 + ((g.v[0].to_bits() >> 9) % 8) as f32],
             twin: twin!(|a| prefiltered_lod(a[0], a[1])),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "ibl_specular",
@@ -217,7 +217,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 ])
             },
             twin: twin!(|a| ibl_specular(v3(a, 0), a[3], a[4], v3(a, 5), a[8])),
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "irradiance_sh9",
@@ -239,7 +239,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 v3(a, 27)
             )),
             signed: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "prefiltered_radiance",
@@ -268,7 +268,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 describe: "r > 0",
             },
             domain: FILTERED,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "sh9_projection",
@@ -303,7 +303,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             }),
             domain: FILTERED,
             signed: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "dfg_integrals",
@@ -318,7 +318,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             // metal): DFG2 (1e-4 as ⟨n·v⟩ → 1) has only its absolute error to give, which that sum
             // dilutes. Burley's albedo, the third, is of the same size.
             relative_to_length: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "dfg_lookup",
@@ -337,7 +337,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             })),
             domain: FILTERED,
             relative_to_length: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         split_sum_kernel("ibl_specular_radiance", |r, a| {
             split_sum_twin(ibl_specular_radiance, r, a)
@@ -375,7 +375,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             })),
             domain: FILTERED,
             signed: true,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
         Kernel {
             name: "skybox_radiance",
@@ -392,7 +392,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 twin: |r, a| skybox_radiance(r.cubes[0], w3(a, 0)).to_vec(),
             }),
             domain: FILTERED,
-            ..Kernel::DEFAULTS
+            ..Kernel::UNLIT
         },
     ]
 }
