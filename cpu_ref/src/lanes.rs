@@ -380,11 +380,16 @@ mod tests {
         }
     }
 
-    fn bits(v: &[Envelope]) -> Vec<(u64, u64)> {
-        v.iter().map(|e| (e.lo.to_bits(), e.hi.to_bits())).collect()
+    /// Each lane's ends, as bits.
+    fn bits<R: Real>(v: &[R]) -> Vec<(u64, u64)> {
+        v.iter()
+            .map(|e| (e.lo().to_bits(), e.hi().to_bits()))
+            .collect()
     }
-    fn ibits(v: &[Interval]) -> Vec<(u64, u64)> {
-        v.iter().map(|e| (e.lo.to_bits(), e.hi.to_bits())).collect()
+
+    /// The scalar operation lane by lane, as bits.
+    fn scalar<R: Real>(a: &[R], b: &[R], f: fn(R, R) -> R) -> Vec<(u64, u64)> {
+        bits(&a.iter().zip(b).map(|(&x, &y)| f(x, y)).collect::<Vec<_>>())
     }
 
     /// Every instruction set gives the bits of the scalar operations, lane by lane.
@@ -397,21 +402,21 @@ mod tests {
         let tri: Vec<Tri> = lt(&ea, &eb);
         for isa in available() {
             on(isa, || {
-                let scalar2 = |f: fn(Envelope, Envelope) -> Envelope| -> Vec<(u64, u64)> {
-                    bits(
-                        &ea.iter()
-                            .zip(&eb)
-                            .map(|(&x, &y)| f(x, y))
-                            .collect::<Vec<_>>(),
-                    )
-                };
                 let w = format!("{isa:?}");
-                same(&w, &bits(&add(&ea, &eb)), &scalar2(|x, y| x + y));
-                same(&w, &bits(&sub(&ea, &eb)), &scalar2(|x, y| x - y));
-                same(&w, &bits(&mul(&ea, &eb)), &scalar2(|x, y| x * y));
-                same(&w, &bits(&div(&ea, &eb)), &scalar2(|x, y| x / y));
-                same(&w, &bits(&min(&ea, &eb)), &scalar2(|x, y| x.min(y)));
-                same(&w, &bits(&hull(&ea, &eb)), &scalar2(|x, y| x.hull(y)));
+                same(&w, &bits(&add(&ea, &eb)), &scalar(&ea, &eb, |x, y| x + y));
+                same(&w, &bits(&sub(&ea, &eb)), &scalar(&ea, &eb, |x, y| x - y));
+                same(&w, &bits(&mul(&ea, &eb)), &scalar(&ea, &eb, |x, y| x * y));
+                same(&w, &bits(&div(&ea, &eb)), &scalar(&ea, &eb, |x, y| x / y));
+                same(
+                    &w,
+                    &bits(&min(&ea, &eb)),
+                    &scalar(&ea, &eb, |x, y| x.min(y)),
+                );
+                same(
+                    &w,
+                    &bits(&hull(&ea, &eb)),
+                    &scalar(&ea, &eb, |x, y| x.hull(y)),
+                );
                 let scalar1 = |f: fn(Envelope) -> Envelope| -> Vec<(u64, u64)> {
                     bits(&ea.iter().map(|&x| f(x)).collect::<Vec<_>>())
                 };
@@ -440,23 +445,15 @@ mod tests {
                 let scalar_lt: Vec<Tri> = (0..n).map(|i| ea[i].lt(eb[i])).collect();
                 same(&w, &lt(&ea, &eb), &scalar_lt);
 
-                let iscalar2 = |f: fn(Interval, Interval) -> Interval| -> Vec<(u64, u64)> {
-                    ibits(
-                        &ia.iter()
-                            .zip(&ib)
-                            .map(|(&x, &y)| f(x, y))
-                            .collect::<Vec<_>>(),
-                    )
-                };
-                same(&w, &ibits(&add(&ia, &ib)), &iscalar2(|x, y| x + y));
-                same(&w, &ibits(&mul(&ia, &ib)), &iscalar2(|x, y| x * y));
-                same(&w, &ibits(&div(&ia, &ib)), &iscalar2(|x, y| x / y));
+                same(&w, &bits(&add(&ia, &ib)), &scalar(&ia, &ib, |x, y| x + y));
+                same(&w, &bits(&mul(&ia, &ib)), &scalar(&ia, &ib, |x, y| x * y));
+                same(&w, &bits(&div(&ia, &ib)), &scalar(&ia, &ib, |x, y| x / y));
                 let isq: Vec<Interval> = ia.iter().map(|&x| x.sqrt()).collect();
-                same(&w, &ibits(&sqrt(&ia)), &ibits(&isq));
+                same(&w, &bits(&sqrt(&ia)), &bits(&isq));
                 let idot: Vec<Interval> = (0..n)
                     .map(|i| Interval::sum_of_squares(&[ia[i], ib[i], ic[i]]))
                     .collect();
-                same(&w, &ibits(&sum_of_squares3(&ia, &ib, &ic)), &ibits(&idot));
+                same(&w, &bits(&sum_of_squares3(&ia, &ib, &ic)), &bits(&idot));
             });
         }
     }

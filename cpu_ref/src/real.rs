@@ -484,28 +484,30 @@ mod pair {
             mx(dir::mul(h0.0, h0.1).1, dir::mul(h1.0, h1.1).1),
         )
     }
-    /// The quotient, for a divisor that excludes 0: x/y rises with x, and with y it falls where
-    /// x > 0 and rises where x < 0, so each extreme is one corner. y < 0 is x/y = (−x)/(−y).
+    /// The (dividend, divisor) corners of a quotient whose divisor excludes 0, the least first:
+    /// x/y rises with x, and with y it falls where x > 0 and rises where x < 0, so each extreme
+    /// is one corner. y < 0 is x/y = (−x)/(−y).
     #[inline(always)]
-    pub fn div(a: I, b: I) -> I {
+    pub fn quotient_corners(a: I, b: I) -> [(f64, f64); 2] {
         let flip = b.1 < 0.0;
         let (xl, xh) = (select(flip, -a.1, a.0), select(flip, -a.0, a.1));
         let (yl, yh) = (select(flip, -b.1, b.0), select(flip, -b.0, b.1));
-        (
-            dir::div(xl, select(xl >= 0.0, yh, yl)).0,
-            dir::div(xh, select(xh >= 0.0, yl, yh)).1,
-        )
+        [
+            (xl, select(xl >= 0.0, yh, yl)),
+            (xh, select(xh >= 0.0, yl, yh)),
+        ]
+    }
+    /// The quotient, for a divisor that excludes 0.
+    #[inline(always)]
+    pub fn div(a: I, b: I) -> I {
+        let [l, h] = quotient_corners(a, b);
+        (dir::div(l.0, l.1).0, dir::div(h.0, h.1).1)
     }
     /// The same, rounded to nearest (for a caller that allows for it).
     #[inline(always)]
     pub fn div_nearest(a: I, b: I) -> I {
-        let flip = b.1 < 0.0;
-        let (xl, xh) = (select(flip, -a.1, a.0), select(flip, -a.0, a.1));
-        let (yl, yh) = (select(flip, -b.1, b.0), select(flip, -b.0, b.1));
-        (
-            xl / select(xl >= 0.0, yh, yl),
-            xh / select(xh >= 0.0, yl, yh),
-        )
+        let [l, h] = quotient_corners(a, b);
+        (l.0 / l.1, h.0 / h.1)
     }
     /// |x|: itself, its negation, or [0, max] where it holds 0.
     #[inline(always)]

@@ -11,6 +11,7 @@ use crate::texture::{Bound, Uploaded};
 use crate::verdict::{judge, ApproxCost, CaseRecord, KernelStats, Verdict};
 use cpu_ref::{Envelope, Interval, Real};
 use rayon::prelude::*;
+use std::mem::MaybeUninit;
 
 /// A kernel made ready: its function found and checked in the program, its wrapper compiled.
 pub struct Prepared {
@@ -181,6 +182,13 @@ pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> Arguments {
     }
 }
 
+/// Copies `src` into the front of `dst`, initializing it.
+fn write_into<T: Copy>(dst: &mut [MaybeUninit<T>], src: &[T]) {
+    for (d, &s) in dst.iter_mut().zip(src) {
+        d.write(s);
+    }
+}
+
 /// The parts one after the other, each copied into its place by a thread of its own: a serial
 /// `extend` of a batch's worth of values costs more than computing them did.
 fn concat<'a, T: Copy + Send + Sync + 'a>(parts: impl Iterator<Item = &'a [T]>) -> Vec<T> {
@@ -194,11 +202,10 @@ fn concat<'a, T: Copy + Send + Sync + 'a>(parts: impl Iterator<Item = &'a [T]>) 
         places.push(here);
         rest = after;
     }
-    places.into_par_iter().zip(parts).for_each(|(d, s)| {
-        for (d, &s) in d.iter_mut().zip(s) {
-            d.write(s);
-        }
-    });
+    places
+        .into_par_iter()
+        .zip(parts)
+        .for_each(|(d, s)| write_into(d, s));
     // SAFETY: the places tile 0..len, and each was written in full from a part of its length.
     unsafe { out.set_len(len) };
     out
@@ -351,7 +358,6 @@ pub fn cpu_side_with(
     n: usize,
     resources: Option<&Resources>,
 ) -> Result<CpuResults, String> {
-    use std::mem::MaybeUninit;
     let stride = reflected.in_stride();
     let out_w = reflected.out_stride();
     let len = n * out_w;
@@ -364,11 +370,6 @@ pub fn cpu_side_with(
     // Each chunk writes its rows straight into the results, on the thread that computed them:
     // nothing is joined or copied afterwards.
     let rows = CPU_CHUNK * out_w;
-    let write = |dst: &mut [MaybeUninit<f64>], src: &[f64]| {
-        for (d, &s) in dst.iter_mut().zip(src) {
-            d.write(s);
-        }
-    };
     r.envelope.spare_capacity_mut()[..len]
         .par_chunks_mut(rows)
         .zip(r.math.spare_capacity_mut()[..len].par_chunks_mut(rows))
@@ -404,17 +405,11 @@ pub fn cpu_side_with(
                         p.len()
                     ));
                 }
-                for (d, s) in ref_out[out.clone()].iter_mut().zip(reference) {
-                    d.write(s);
-                }
-                write(&mut value_out[out], &p);
+                write_into(&mut ref_out[out.clone()], &reference);
+                write_into(&mut value_out[out], &p);
             }
-            for (d, &s) in env_out.iter_mut().zip(&env) {
-                d.write(s);
-            }
-            for (d, &s) in math_out.iter_mut().zip(&math) {
-                d.write(s);
-            }
+            write_into(env_out, &env);
+            write_into(math_out, &math);
             // every chunk fills its whole share of each result, or the call fails
             if env.len() != env_out.len() || math.len() != math_out.len() {
                 return Err("the interpretation returned the wrong number of values".to_string());
