@@ -411,3 +411,27 @@ fn small_lights_specular_tends_to_the_point_lights() {
         }
     }
 }
+
+/// The three cases the main job (seed 1, 10⁷ cases per kernel) found in a domain derived from
+/// angles rather than from the per-component boxes the envelope works with: an f0 = 0 channel
+/// under a 10⁵ lx sun that punctual_lights' white had left out, and two representative points
+/// whose boxes widened the lobe beyond the budget. Each is drawn as the main job drew it
+/// (`cases::sample(2¹⁶, batch seed)[index]`) and must pass every verdict, stability included.
+#[test]
+fn the_main_jobs_stability_findings_pass() {
+    for (name, seed, index) in [
+        ("punctual_lights", 16631634213161397387u64, 22492),
+        ("sphere_light_specular_dominant", 3657175511646082271, 8551),
+        ("disk_light_specular", 9899046991279205452, 25642),
+    ] {
+        let case = harness::cases::sample(1 << 16, seed)[index];
+        let s = check_cases(
+            find(name).unwrap(),
+            common::shipped(),
+            common::gpu(),
+            &[case],
+        )
+        .unwrap();
+        assert!(s.cases == 1 && s.pass(), "{name}: {:?}", s.failures);
+    }
+}

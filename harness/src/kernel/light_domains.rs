@@ -69,61 +69,81 @@ fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// rounding.
 pub(super) const NORMALIZED_L_ERROR: f64 = 25.0 * U;
 
-/// A sharp GGX lobe magnifies the error δl of a light direction the kernel computes itself:
-/// h = (v + l)/|v + l| turns by δθ ≈ √3 δl / |v + l|, sin²θh moves by 2 sinθh cosθh δθ, and
-/// D ∝ (sin²θh + α² cos²θh)⁻² by twice that relative to the bracket: an envelope
-/// 8 sinθh cosθh δθ / (sin²θh + α² cos²θh) wide, held to `share` of the budget. (The brdf kernels
-/// take l as an exact argument and are not affected.)
-pub(super) fn lobe_stable(g: &Geometry, l: [f64; 3], dl: f64, share: f64) -> bool {
+/// The envelope bounds each component of a vector on its own: interval arithmetic does not know
+/// that |h| = 1, so the errors below are per component (boxes), not angles. A box of half-width
+/// δl around l becomes, through h = (v + l) inverseSqrt(|v + l|²), a box of half-width
+/// δh_i = (δl / |v + l|) (1 + |h_i| ‖h‖₁): k δl from the component itself, and |h_i| δs / (2s)
+/// from the length, where s = |v + l|² moves by 2 ‖v + l‖₁ δl. None where brdf_standard takes
+/// h = n (|v + l|² ≤ 1e-6): that h is exact.
+fn half_vector_box(g: &Geometry, l: [f64; 3], dl: f64) -> Option<([f64; 3], [f64; 3])> {
     let v = f64s(g.v);
     let s = [v[0] + l[0], v[1] + l[1], v[2] + l[2]];
-    let len2 = s.iter().map(|x| x * x).sum::<f64>();
+    let len2 = dot3(s, s);
+    if len2 <= 1e-6 {
+        return None;
+    }
+    let len = len2.sqrt();
+    let h = s.map(|x| x / len);
+    let h1 = h.iter().map(|x| x.abs()).sum::<f64>();
+    Some((h, h.map(|x| dl / len * (1.0 + x.abs() * h1))))
+}
+
+/// A sharp GGX lobe magnifies the error δl of a light direction the kernel computes itself.
+/// D_GGX_Lagrange's bracket b = |n × h|² + (α ⟨n·h⟩)² = h_x² + h_y² + α² h_z² (n = +z) moves by
+/// δb = 2 (|h_x| δh_x + |h_y| δh_y + α² |h_z| δh_z) over h's box (half_vector_box), and D ∝ b⁻²
+/// by 2 δb / b on each side: an envelope 4 δb / b wide, relative. Per
+/// component, this bites even where D is flat in angle: the two squares move together on the
+/// sphere but not in the box. (The brdf kernels take l as an exact argument and are not
+/// affected.)
+fn lobe_width(g: &Geometry, l: [f64; 3], dl: f64) -> f64 {
+    let v = f64s(g.v);
+    let len2 = (0..3).map(|i| (v[i] + l[i]).powi(2)).sum::<f64>();
     // brdf_standard's switch to h = n at |v + l|² = 1e-6; its f32 test is uncertain only within
     // a few ULP of that, far inside this band
     if (len2 - 1e-6).abs() <= 1e-6 / 1024.0 {
-        return false;
+        return f64::INFINITY;
     }
-    if len2 <= 1e-6 {
-        return true;
-    }
-    let len = len2.sqrt();
-    let cos = (s[2] / len).clamp(0.0, 1.0);
-    let sin2 = (1.0 - cos * cos).max(0.0);
+    let Some((h, dh)) = half_vector_box(g, l, dl) else {
+        return 0.0;
+    };
     let r = (g.r as f64).clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let a2 = r.powi(4);
-    let dtheta = 3f64.sqrt() * dl / len;
-    8.0 * sin2.sqrt() * cos * dtheta / (sin2 + a2 * cos * cos) <= share
+    let b = h[0] * h[0] + h[1] * h[1] + a2 * h[2] * h[2];
+    let db = 2.0 * (h[0].abs() * dh[0] + h[1].abs() * dh[1] + a2 * h[2].abs() * dh[2]);
+    4.0 * db / b
 }
 
-/// Schlick's F = f0 (1 − Fc) + f90 Fc, Fc = (1 − u)⁵, u = ⟨l·h⟩: u carries √3 δl from l itself and
-/// √3 δl / |v + l| from h turning (h = (v + l)/|v + l|, the same amplification as lobe_stable's),
-/// Fc therefore 5 δu / (1 − u) relative, and F (f90 − f0) Fc times that: an envelope
-/// 10 f90 Fc δu / ((1 − u) F) wide, held to `share`. It bites where F is mostly f90 Fc (a channel
-/// with f0 ≈ 0) and where v and l are nearly opposite, so that |v + l| is small.
-pub(super) fn fresnel_stable(
-    g: &Geometry,
-    l: [f64; 3],
-    dl: f64,
-    f0: [f64; 3],
-    f90: f64,
-    share: f64,
-) -> bool {
-    let v = f64s(g.v);
-    let s = [v[0] + l[0], v[1] + l[1], v[2] + l[2]];
-    let len2 = s.iter().map(|x| x * x).sum::<f64>();
-    let h = if len2 > 1e-6 {
-        s.map(|x| x / len2.sqrt())
-    } else {
-        [0.0, 0.0, 1.0]
-    };
-    let u = (l[0] * h[0] + l[1] * h[1] + l[2] * h[2]).clamp(0.0, 1.0);
+/// Schlick's F = f0 (1 − Fc) + f90 Fc, Fc = (1 − u)⁵, u = ⟨l·h⟩: over the boxes of l (δl) and
+/// of h (half_vector_box) u moves by δu = Σ |h_i| δl + |l_i| δh_i, Fc by 5 δu / (1 − u)
+/// relative, and F by (f90 − f0) Fc times that: an envelope 10 f90 Fc δu / ((1 − u) F) wide in
+/// the worst channel. It bites where F is mostly f90 Fc (a channel with f0 ≈ 0) and where v and l
+/// are nearly opposite, so that |v + l| is small.
+fn fresnel_width(g: &Geometry, l: [f64; 3], dl: f64, f0: [f64; 3], f90: f64) -> f64 {
+    let (h, dh) = half_vector_box(g, l, dl).unwrap_or(([0.0, 0.0, 1.0], [0.0; 3]));
+    let u = dot3(l, h).clamp(0.0, 1.0);
     let fc = (1.0 - u).powi(5);
-    let turn = if len2 > 1e-6 { 1.0 / len2.sqrt() } else { 0.0 };
-    let du = 3f64.sqrt() * dl * (1.0 + turn);
-    f0.iter().all(|&c| {
-        let f = c * (1.0 - fc) + f90 * fc;
-        f == 0.0 || 10.0 * f90 * fc * du / ((1.0 - u).max(1e-300) * f) <= share
-    })
+    let du = (0..3)
+        .map(|i| h[i].abs() * dl + l[i].abs() * dh[i])
+        .sum::<f64>();
+    f0.iter()
+        .map(|&c| {
+            let f = c * (1.0 - fc) + f90 * fc;
+            if f == 0.0 {
+                0.0
+            } else {
+                10.0 * f90 * fc * du / ((1.0 - u).max(1e-300) * f)
+            }
+        })
+        .fold(0.0, f64::max)
+}
+
+/// The per-component error of l = p / |p| where p is known to `relative` of |p|: as for h
+/// (half_vector_box), (1 + |l_i| ‖l‖₁) times that on the worst component, plus normalize's own
+/// 25u (NORMALIZED_L_ERROR).
+fn normalized_error(l: [f64; 3], relative: f64) -> f64 {
+    let l1 = l.iter().map(|x| x.abs()).sum::<f64>();
+    let worst = l.iter().map(|x| x.abs()).fold(0.0, f64::max);
+    relative * (1.0 + worst * l1) + NORMALIZED_L_ERROR
 }
 
 /// f0 and f90 as brdf_standard derives them from the material (Frostbite 3.2.1).
@@ -135,12 +155,13 @@ pub(super) fn material_fresnel(g: &Geometry) -> ([f64; 3], f64) {
     (f0, f90)
 }
 
-/// lobe_stable and fresnel_stable for brdf_standard lit from to_light.
+/// brdf_standard lit from to_light: the lobe's and Fresnel's widths for normalize's error, held
+/// together to two LIGHT_SHAREs (to first order the widths of a product's factors add).
 pub(super) fn brdf_stable_from(g: &Geometry, to_light: [f32; 3]) -> bool {
     let l = unit(to_light);
     let (f0, f90) = material_fresnel(g);
-    lobe_stable(g, l, NORMALIZED_L_ERROR, LIGHT_SHARE)
-        && fresnel_stable(g, l, NORMALIZED_L_ERROR, f0, f90, LIGHT_SHARE)
+    lobe_width(g, l, NORMALIZED_L_ERROR) + fresnel_width(g, l, NORMALIZED_L_ERROR, f0, f90)
+        <= 2.0 * LIGHT_SHARE
 }
 
 pub(super) fn unit(v: [f32; 3]) -> [f64; 3] {
@@ -245,23 +266,29 @@ fn specular_ray(g: &Geometry, dominant: bool) -> [f64; 3] {
 }
 
 /// Where a representative direction l, known to δl per component, keeps the specular lobe
-/// within budget: ⟨n·l⟩ ≥ 4 δl 2¹³ or below the horizon (⟨n·l⟩ enters through E and through V,
-/// each at most δl/⟨n·l⟩ relative), off the steep flanks of a sharp lobe and of Schlick's
-/// (1 − ⟨l·h⟩)⁵ in a channel with f0 ≈ 0 (lobe_stable, fresnel_stable).
+/// within budget. ⟨n·l⟩ enters through E and through V, each at most δl/⟨n·l⟩ relative on each
+/// side (an envelope 4 δl/⟨n·l⟩ wide; below the horizon, saturated, an exact 0); the lobe and
+/// Schlick's (1 − ⟨l·h⟩)⁵ as lobe_width and fresnel_width say. To first order the widths of a
+/// product's factors add: together they may take three LIGHT_SHAREs, leaving the fourth quarter
+/// of the budget to the illuminance's and the normalization's own roundings.
 fn lobe_at_stable(g: &Geometry, l: [f64; 3], dl: f64) -> bool {
     let f0 = f64s(g.f0);
-    (l[2] <= -dl || l[2] >= 4.0 * dl / LIGHT_SHARE)
-        && lobe_stable(g, l, dl, LIGHT_SHARE)
-        && fresnel_stable(g, l, dl, f0, g.f90 as f64, LIGHT_SHARE)
+    let cosine = if l[2] <= -dl {
+        0.0
+    } else if l[2] > 0.0 {
+        4.0 * dl / l[2]
+    } else {
+        f64::INFINITY
+    };
+    cosine + lobe_width(g, l, dl) + fresnel_width(g, l, dl, f0, g.f90 as f64) <= 3.0 * LIGHT_SHARE
 }
 
 /// Karis's sphere specular computes l itself, from the representative point
 /// p = c + t (r (c·r) − c): where the sphere nearly holds the mirror ray (t → 1) the two terms
-/// cancel and p's relative error grows by κ = (|c| + t |r (c·r) − c|) / |p|. Its components then
-/// carry δl ≈ (25 + 30κ)u (30u: the dot product and its rounding, the product, the subtraction and
-/// t's own radius / length, each rounded). ⟨n·l⟩ enters the result through E ∝ ⟨n·l⟩ and through V ⟨n·l⟩, each at most
-/// δl/⟨n·l⟩ relative: within LIGHT_SHARE for ⟨n·l⟩ ≥ 4 δl 2¹³. Below the horizon the result is an
-/// exact 0. And the lobe must not be too steep where l is (lobe_stable, with this δl).
+/// cancel and p's relative error grows by κ = (|c| + t |r (c·r) − c|) / |p|: p carries a
+/// relative error 30κu (the dot product and its rounding, the product, the subtraction and t's own
+/// radius / length, each rounded), and l = p / |p| carries that per component as normalized_error
+/// says. Then lobe_at_stable, with this δl (below the horizon the result is an exact 0).
 fn sphere_specular_stable(p: &Phys, g: &Geometry, dominant: bool) -> bool {
     if !(p.light.size > 0.0 && p.light.distance > p.light.size) {
         return false;
@@ -281,22 +308,18 @@ fn sphere_specular_stable(p: &Phys, g: &Geometry, dominant: bool) -> bool {
     let kappa = (norm(c) + t * norm(to_ray)) / norm(q);
     // the dominant direction's own lerp and normalize give the ray 25u, which enters the
     // representative point through (c·r) r and is amplified by the same κ
-    let dl = (25.0 + (30.0 + if dominant { 25.0 } else { 0.0 }) * kappa) * U;
     let l = q.map(|x| x / norm(q));
+    let dl = normalized_error(l, (30.0 + if dominant { 25.0 } else { 0.0 }) * kappa * U);
     lobe_at_stable(g, l, dl)
 }
 
 pub(super) const SPHERE_SPECULAR_STABLE: Domain = Domain {
     contains: |p, g| sphere_specular_stable(p, g, false),
-    describe: "the representative direction's ⟨n·l⟩ ≥ 4 δl 2¹³ (≈ 0.05 and more where the sphere nearly holds the mirror ray) or below the horizon, off the steep flanks of a sharp lobe and of Schlick's (1 − ⟨l·h⟩)⁵ in a channel with f0 ≈ 0 (f32's error of l would show)",
+    describe: "the point outside the sphere, and the representative direction l below the horizon or with the f32 error l carries (most where the sphere nearly holds the mirror ray) moving ⟨n·l⟩, the lobe and Schlick's (1 − ⟨l·h⟩)⁵ by at most 3/4 of the budget, each component bounded on its own as the envelope bounds it",
 };
-/// The dominant-direction variant also keeps ⟨n·v⟩ ≥ 1/64: below it the check measured envelopes
-/// up to 3% over the budget (10⁷ cases, 1 failing) that the derivation above does not account
-/// for (the mirror variant excludes those cases through its ⟨n·l⟩ condition; the dominant
-/// direction lifts l off the horizon there). A measured limit, not a derived one.
 pub(super) const SPHERE_SPECULAR_DOMINANT_STABLE: Domain = Domain {
-    contains: |p, g| g.v[2] >= 1.0 / 64.0 && sphere_specular_stable(p, g, true),
-    describe: "as sphere_light_specular's, with the representative point on the dominant direction, and ⟨n·v⟩ ≥ 1/64 (measured: at grazing view the envelope exceeds the budget by up to 3%)",
+    contains: |p, g| sphere_specular_stable(p, g, true),
+    describe: "as sphere_light_specular's, with the representative point on the dominant direction (whose own f32 error the point inherits)",
 };
 
 pub(super) const OUTSIDE_LIGHT: Domain = Domain {
@@ -378,15 +401,14 @@ pub(super) const TUBE_STABLE: Domain = Domain {
 /// 43u in length, the product). Beyond, q = m (c·m) + (r − m (r·m)) F with F = 2¹⁶ length(c)
 /// (20u): the in-plane direction carries 100u (r's 43u, r·m's 55u), q F (100u + 20u) + 12u|c|.
 /// Pulled back to the disk, p carries R(2 δq/|o| + 10u) + 4u|c|; inside it, δq + 4u(|c| + |o|).
-/// l = p/|p| adds normalize's 25u. With the disk's illuminance held to 2⁻¹⁴ (its edge-on term
-/// 32u/cos ψ: cos ψ ≥ 2⁻⁵) and the cap clear of the horizon, the lobe takes the rest, as
-/// lobe_at_stable says. ⟨n·v⟩ ≥ 1/64 as for the sphere's dominant variant.
+/// l = p/|p| carries that as normalized_error says. With the disk's illuminance held to 2⁻¹⁴
+/// (its edge-on term 32u/cos ψ: cos ψ ≥ 2⁻⁵) and the cap clear of the horizon, the lobe takes the rest, as
+/// lobe_at_stable says.
 fn disk_specular_stable(p: &Phys, g: &Geometry) -> bool {
     let (cos_theta, s2) = cap_geometry(g, true);
     p.light.size > 0.0
         && p.light.tilt.cos().abs() >= 1.0 / 32.0
         && cap_clear_of_horizon(cos_theta, s2)
-        && g.v[2] >= 1.0 / 64.0
         && {
             let (l, dl) = representative_direction(g, Face::Disk);
             lobe_at_stable(g, l, dl)
@@ -447,7 +469,8 @@ fn representative_direction(g: &Geometry, face: Face) -> ([f64; 3], f64) {
         }
     };
     let np = norm(pt);
-    (pt.map(|x| x / np), ep / np + 25.0 * U)
+    let l = pt.map(|x| x / np);
+    (l, normalized_error(l, ep / np))
 }
 
 /// Where v + l, l known to δl, is clearly on one side of brdf's switch to h = n at
@@ -473,7 +496,7 @@ pub(super) const RECTANGLE_SPECULAR_BEHIND: Domain = Domain {
 
 pub(super) const DISK_SPECULAR_STABLE: Domain = Domain {
     contains: disk_specular_stable,
-    describe: "radius > 0, not within 2⁻⁵ of edge-on, the cap wholly above or below the horizon, ⟨n·v⟩ ≥ 1/64, and the lobe stable at the representative point for the f32 error that point carries (grows as the dominant direction grazes the disk's plane)",
+    describe: "radius > 0, not within 2⁻⁵ of edge-on, the cap wholly above or below the horizon, and the lobe stable at the representative point for the f32 error that point carries (grows as the dominant direction grazes the disk's plane)",
 };
 
 /// A zero-length tube is a sphere light lit through the sphere's cap illuminance: stable where

@@ -42,6 +42,18 @@ const PUNCTUAL_WHITE: fn(&Geometry) -> f64 = |g| {
 /// A directional light's: E / π for a white surface facing it.
 const SUN_WHITE: fn(&Geometry) -> f64 = |g| (g.intensity as f64 / std::f64::consts::PI).max(1.0);
 
+/// punctual_lights' (a point light at to_light, a spot at tube_p0, the sun): the brightest of
+/// the three lights' whites, as an exposure for the scene they light together would set it.
+const PUNCTUAL_LIGHTS_WHITE: fn(&Geometry) -> f64 = |g| {
+    let spot = Geometry {
+        to_light: g.tube_p0,
+        ..*g
+    };
+    PUNCTUAL_WHITE(g)
+        .max(PUNCTUAL_WHITE(&spot))
+        .max(SUN_WHITE(g))
+};
+
 /// An area light's: its own luminance, what a white Lambertian surface reflects when the light
 /// fills its sky, and what the eye sees looking at the light.
 pub(super) const AREA_WHITE: fn(&Geometry) -> f64 = |g| (g.intensity as f64).max(1.0);
@@ -319,7 +331,7 @@ pub fn light_kernels() -> Vec<Kernel> {
                 a[28],
                 a[29]
             )),
-            white: PUNCTUAL_WHITE,
+            white: PUNCTUAL_LIGHTS_WHITE,
             defined: Domain {
                 contains: |_, g| sqr_len(g.tube_p0) >= f32::MIN_POSITIVE,
                 describe: "the spot not at the shading point (|d|² a normal f32: a subnormal may be flushed to 0)",
