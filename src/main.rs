@@ -85,6 +85,7 @@ pub struct ShaderArgs {
 }
 
 fn main() -> ExitCode {
+    harness::allocator::keep_freed_memory();
     let cli = Cli::parse();
     let r = match cli.command {
         Command::Check(a) => cli_check::run(a),

@@ -7,9 +7,12 @@ use std::sync::OnceLock;
 
 pub fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
-    GPU.get_or_init(|| match Gpu::open(None) {
-        Ok(g) => g,
-        Err(e) => panic!("the tests need a Vulkan adapter: {e}"),
+    GPU.get_or_init(|| {
+        harness::allocator::keep_freed_memory();
+        match Gpu::open(None) {
+            Ok(g) => g,
+            Err(e) => panic!("the tests need a Vulkan adapter: {e}"),
+        }
     })
 }
 
