@@ -80,3 +80,91 @@ fn unsupported_constructs_name_themselves_and_their_line() {
     assert!(e.contains("switch"), "{e}");
     assert!(e.contains("test.wgsl:2:"), "{e}");
 }
+
+/// Every order of a left fold over a permutation of `leaves` (each leaf with its operation:
+/// `+`/`−` for sums, `×`/`÷` for products), in f32 with IEEE's correctly rounded operations: each
+/// is a result WGSL lets an implementation return for the chain (§"Reassociation and Fusion").
+fn every_order(leaves: &[(f32, bool)], sum: bool) -> Vec<f32> {
+    fn permutations(v: Vec<(f32, bool)>) -> Vec<Vec<(f32, bool)>> {
+        if v.len() <= 1 {
+            return vec![v];
+        }
+        let mut out = Vec::new();
+        for i in 0..v.len() {
+            let mut rest = v.clone();
+            let x = rest.remove(i);
+            for mut p in permutations(rest) {
+                p.insert(0, x);
+                out.push(p);
+            }
+        }
+        out
+    }
+    let apply = |acc: f32, (x, inverse): (f32, bool)| match (sum, inverse) {
+        (true, false) => acc + x,
+        (true, true) => acc - x,
+        (false, false) => acc * x,
+        (false, true) => acc / x,
+    };
+    let start = if sum { 0.0 } else { 1.0 };
+    permutations(leaves.to_vec())
+        .into_iter()
+        .map(|p| p.into_iter().fold(start, apply))
+        .collect()
+}
+
+#[test]
+fn a_chain_in_any_order_stays_inside_the_envelope() {
+    // a + b − c + d, its sub-chains unbounded on their own (their one use is the chain), and a
+    // named sub-chain s = a + b + c used twice, which must hold every order by itself.
+    let p = program(
+        "fn chain_sum(a: f32, b: f32, c: f32, d: f32) -> f32 { return a + b - c + d; }
+         fn chain_product(a: f32, b: f32, c: f32, d: f32) -> f32 { return a * b / c * d; }
+         fn shared_sum(a: f32, b: f32, c: f32, d: f32) -> vec2<f32> {
+             let s = a + b + c;
+             return vec2<f32>(s, s + d);
+         }",
+    );
+    // cancellation makes the orders differ: (1e8 + 1) − 1e8 is 0 in f32, (1e8 − 1e8) + 1 is 1
+    let mut rng = cpu_ref::truth::sampling::Rng::new(5);
+    let mut quads = vec![
+        [1e8f32, 1.0, 1e8, 0.5],
+        [3.0e7, -0.75, 3.0e7, 1.25],
+        [1.0e-3, 7.0e6, -7.0e6, 3.0],
+    ];
+    for _ in 0..200 {
+        let mut q = [0f32; 4];
+        for x in &mut q {
+            let e = rng.below(40) as i32 - 20;
+            *x = ((rng.uniform() * 2.0 - 1.0) * 2f64.powi(e)) as f32;
+        }
+        quads.push(q);
+    }
+    let n = quads.len();
+    let args: Vec<f32> = quads.iter().flatten().copied().collect();
+    let env = |name: &str| {
+        let r = p.reflect(name).unwrap();
+        interpret::<Envelope>(&p, &r, &args, n).unwrap()
+    };
+    let (sums, products, shared) = (env("chain_sum"), env("chain_product"), env("shared_sum"));
+    let inside = |e: &Envelope, x: f32| !x.is_finite() || (e.lo <= x as f64 && x as f64 <= e.hi);
+    for (i, &[a, b, c, d]) in quads.iter().enumerate() {
+        for x in every_order(&[(a, false), (b, false), (c, true), (d, false)], true) {
+            assert!(
+                inside(&sums[i], x),
+                "{a} + {b} − {c} + {d}: {x} outside {:?}",
+                sums[i]
+            );
+        }
+        if c != 0.0 {
+            for x in every_order(&[(a, false), (b, false), (c, true), (d, false)], false) {
+                let e = &products[i];
+                assert!(inside(e, x), "{a} × {b} ÷ {c} × {d}: {x} outside {e:?}");
+            }
+        }
+        for x in every_order(&[(a, false), (b, false), (c, false)], true) {
+            let e = &shared[2 * i];
+            assert!(inside(e, x), "s = {a} + {b} + {c}: {x} outside {e:?}");
+        }
+    }
+}

@@ -213,6 +213,8 @@ struct Frame<'r, R> {
     /// returned while the other went on), joined into the result when the function ends.
     pending: Option<Val<R>>,
     pending_mask: Vec<bool>,
+    /// Whether each expression bounds its own reassociation (`reassociation_heads`).
+    bounds_own_chain: Vec<bool>,
 }
 
 const MAX_LOOP_ITERATIONS: usize = 1 << 20;
@@ -274,6 +276,7 @@ impl<'m> Interp<'m> {
             indet: vec![false; n],
             pending: None,
             pending_mask: vec![false; n],
+            bounds_own_chain: reassociation_heads(f),
         };
         for (_, lv) in f.local_variables.iter() {
             // Local initializers are constant expressions in the function's arena.
@@ -1016,6 +1019,9 @@ impl<'m> Interp<'m> {
         n: usize,
     ) -> Res<Val<R>> {
         let Val::F(cols) = v else { return Ok(v) };
+        if !fr.bounds_own_chain[h.index()] {
+            return Ok(Val::F(cols));
+        }
         let E::Binary { op, .. } = f.expressions[h] else {
             return Ok(Val::F(cols));
         };
@@ -1024,7 +1030,7 @@ impl<'m> Interp<'m> {
             return Ok(Val::F(cols));
         }
         let mut leaves = Vec::new();
-        chain_leaves(f, h, false, sum, &mut leaves);
+        chain_leaves(f, h, false, sum, &mut leaves, &mut Vec::new());
         if leaves.len() < 3 {
             return Ok(Val::F(cols));
         }
@@ -1111,30 +1117,68 @@ impl<'m> Interp<'m> {
 /// Most leaves a reassociation chain is followed to; deeper sub-chains count as one leaf.
 const MAX_CHAIN: usize = 16;
 
-/// The leaves of the +/− chain (or ×/÷ chain) headed by `h`, with their sign (or inversion).
+/// The leaves of the +/− chain (or ×/÷ chain) headed by `h`, with their sign (or inversion);
+/// `inner` gets the chain's operations below `h`.
 fn chain_leaves(
     f: &Function,
     h: Handle<naga::Expression>,
     flip: bool,
     sum: bool,
     out: &mut Vec<(Handle<naga::Expression>, bool)>,
+    inner: &mut Vec<Handle<naga::Expression>>,
 ) {
     let e = &f.expressions[h];
     let room = out.len() + 2 <= MAX_CHAIN;
-    match *e {
+    let (left, right, flip_right) = match *e {
         E::Binary { op, left, right } if room => match (sum, op) {
-            (true, Bo::Add) | (false, Bo::Multiply) => {
-                chain_leaves(f, left, flip, sum, out);
-                chain_leaves(f, right, flip, sum, out);
-            }
-            (true, Bo::Subtract) | (false, Bo::Divide) => {
-                chain_leaves(f, left, flip, sum, out);
-                chain_leaves(f, right, !flip, sum, out);
-            }
-            _ => out.push((h, flip)),
+            (true, Bo::Add) | (false, Bo::Multiply) => (left, right, flip),
+            (true, Bo::Subtract) | (false, Bo::Divide) => (left, right, !flip),
+            _ => return out.push((h, flip)),
         },
-        _ => out.push((h, flip)),
+        _ => return out.push((h, flip)),
+    };
+    for (x, flip) in [(left, flip), (right, flip_right)] {
+        if is_chain_op(&f.expressions[x], sum) {
+            inner.push(x);
+        }
+        chain_leaves(f, x, flip, sum, out, inner);
     }
+}
+
+fn is_chain_op(e: &E, sum: bool) -> bool {
+    match *e {
+        E::Binary { op, .. } if sum => matches!(op, Bo::Add | Bo::Subtract),
+        E::Binary { op, .. } => matches!(op, Bo::Multiply | Bo::Divide),
+        _ => false,
+    }
+}
+
+/// Which operations bound their own reassociation. An operation inside a longer chain whose
+/// only use is that chain needs no bound of its own: the chain's bound already holds every
+/// order of all its leaves, the sub-chain's among them. A named expression (`let`) may have
+/// other uses and keeps its bound; every other expression the WGSL front end builds has one
+/// user. Users come after their operands in the arena, so a reverse sweep meets each chain's
+/// head before its inner operations.
+fn reassociation_heads(f: &Function) -> Vec<bool> {
+    let mut own = vec![true; f.expressions.len()];
+    let mut inner = Vec::new();
+    for (h, e) in f.expressions.iter().rev() {
+        if !own[h.index()] {
+            continue;
+        }
+        for sum in [true, false] {
+            if is_chain_op(e, sum) {
+                inner.clear();
+                chain_leaves(f, h, false, sum, &mut Vec::new(), &mut inner);
+                for x in &inner {
+                    if !f.named_expressions.contains_key(x) {
+                        own[x.index()] = false;
+                    }
+                }
+            }
+        }
+    }
+    own
 }
 
 fn zero_const(kind: ScalarKind, k: usize) -> ConstVal {
