@@ -979,6 +979,20 @@ impl Real for Interval {
         let d = Self::dot(x, x);
         Interval::new(pair::mx(d.lo, 0.0), d.hi).unless(d.unbounded())
     }
+    /// The products and sums as `*` and `+` make them, with one indeterminate test at the end
+    /// instead of one per operation (a chain of those kept LLVM from vectorizing a column of
+    /// dot products: 26 ns per lane against 4 for the envelope's).
+    #[inline(always)]
+    fn dot(x: &[Self], y: &[Self]) -> Self {
+        let mut s = pair::mul(x[0].i(), y[0].i());
+        let mut unbounded = x[0].unbounded() | y[0].unbounded();
+        for (a, b) in x[1..].iter().zip(&y[1..]) {
+            s = pair::add(s, pair::mul(a.i(), b.i()));
+            unbounded |= a.unbounded() | b.unbounded();
+        }
+        // a product or sum that overflowed is as unbounded as an unbounded operand
+        Interval::of(s).unless(unbounded | iv::indet(s))
+    }
     /// The square of one value: at least 0 where the interval holds 0, which the product of two
     /// independent intervals is not.
     #[inline(always)]
