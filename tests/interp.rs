@@ -131,6 +131,11 @@ fn a_chain_in_any_order_stays_inside_the_envelope() {
         [1e8f32, 1.0, 1e8, 0.5],
         [3.0e7, -0.75, 3.0e7, 1.25],
         [1.0e-3, 7.0e6, -7.0e6, 3.0],
+        // a product whose partial a·b is subnormal in some orders (rounded to 2⁻¹⁵⁰ absolute,
+        // then magnified by ÷ c), and a subnormal argument
+        [1.0e-30, 1.0e-15, 1.0e-30, 1.0],
+        [1.0e-20, 3.0e-19, 7.0e-25, 0.25],
+        [3.0e-39, 2.0, 0.5, 7.0],
     ];
     for _ in 0..200 {
         let mut q = [0f32; 4];

@@ -146,9 +146,12 @@ pub trait Real:
         Self::dot(x, x)
     }
 
+    /// Whether this scalar bounds reassociated chains (`reassociated_sum`, `_product`).
+    const REASSOCIATES: bool = false;
     /// For every lane i, the value of a chain of additions over `terms[j][i]` whose order an
     /// implementation may change (WGSL §"Reassociation and Fusion"), terms negated where `negate`
-    /// says: `None` when this scalar does not model reassociation (its source-order value stands).
+    /// says: every order's, the source order's among them. `None` when this scalar does not
+    /// model reassociation (its source-order value stands).
     fn reassociated_sum(_terms: &[&[Self]], _negate: &[bool]) -> Option<Vec<Self>> {
         None
     }
@@ -1276,10 +1279,13 @@ impl Real for Envelope {
         let zero = mag == 0.0;
         Envelope::new(select(zero, 0.0, e.lo), select(zero, 0.0, e.hi)).unless(unbounded)
     }
+    const REASSOCIATES: bool = true;
     /// For every lane i: the value of the chain of additions over `terms[j][i]` in any order an
     /// implementation may choose (terms negated where `negate` says). Any order of n − 1 correctly
     /// rounded additions is within (n − 1)·u·Σ|tᵢ| of the exact sum (u = 2⁻²⁴, every partial sum is
     /// at most Σ|tᵢ|; Higham eq. 4.4), plus 2⁻¹²⁶ per operation for a partial sum flushed to zero.
+    /// A sum of f32 values that lands below 2⁻¹²⁶ is exact (a multiple of 2⁻¹⁴⁹ that small is an
+    /// f32), so the bound holds in every range.
     fn reassociated_sum(terms: &[&[Self]], negate: &[bool]) -> Option<Vec<Self>> {
         let n = terms[0].len();
         let (mut s, mut magnitude) = (vec![(0.0, 0.0); n], vec![0.0; n]);
@@ -1297,6 +1303,11 @@ impl Real for Envelope {
     /// order of m correctly rounded multiplications and d divisions (2.5 ULP ≤ 5u relative each)
     /// is within a relative (1 + u)ᵐ (1 + 5u)ᵈ − 1 of the exact product. A partial product that
     /// may fall below 2⁻¹²⁶ may be flushed to zero; one that may exceed f32's range has no bound.
+    /// A zero partial product makes the result 0. A subnormal one that is not flushed is
+    /// rounded to 2⁻¹⁵⁰ absolute (a quotient to 2.5 · 2⁻¹⁴⁹), which the factors after it magnify
+    /// by at most the largest partial product's magnitude: each of the m + d − 1 operations adds
+    /// at most 2⁻¹⁴⁷ times that, where a partial product may be subnormal. No order changes the
+    /// product's sign.
     fn reassociated_product(factors: &[&[Self]], inverse: &[bool]) -> Option<Vec<Self>> {
         let n = factors[0].len();
         let mut chain = vec![ProductChain::ONE; n];
@@ -1315,7 +1326,8 @@ impl Real for Envelope {
         // the roundings of the widening itself
         let slack = (factors.len() + 2) as f64 * 2f64.powi(-52);
         let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + slack;
-        Some(product_chain_end(&chain, rho))
+        let ops = (factors.len() - 1) as f64;
+        Some(product_chain_end(&chain, rho, ops))
     }
     #[inline(always)]
     fn lt(self, o: Self) -> Tri {
@@ -1420,13 +1432,22 @@ lanes::lane_op!(
     }
 );
 lanes::lane_op!(
-    fn product_chain_end(c: ProductChain; rho: f64) -> Envelope {
+    fn product_chain_end(c: ProductChain; rho: f64, ops: f64) -> Envelope {
         let p = c.product;
         let mag = pair::mx(p.0.abs(), p.1.abs());
-        let (lo, hi) = (p.0 - rho * mag, p.1 + rho * mag);
-        let flush = c.smallest < F32_TINY;
-        let lo = select(flush, pair::mn(lo, 0.0), lo);
-        let hi = select(flush, pair::mx(hi, 0.0), hi);
+        let subnormal = c.smallest < F32_TINY;
+        // an exactly zero factor (p = [0, 0]) makes every order exactly 0
+        let absolute = select(
+            subnormal && mag > 0.0,
+            ops * 2f64.powi(-147) * c.largest,
+            0.0,
+        );
+        let (lo, hi) = (p.0 - rho * mag - absolute, p.1 + rho * mag + absolute);
+        let lo = select(subnormal, pair::mn(lo, 0.0), lo);
+        let hi = select(subnormal, pair::mx(hi, 0.0), hi);
+        // rounding never changes a sign: factors of known signs keep the product's in any order
+        let lo = select(p.0 >= 0.0, pair::mx(lo, 0.0), lo);
+        let hi = select(p.1 <= 0.0, pair::mn(hi, 0.0), hi);
         Envelope::round((lo, hi), Acc::Exact).unless(!(c.largest <= f32::MAX as f64))
     }
 );
@@ -1638,6 +1659,23 @@ mod tests {
         // the constants of the reference likewise: 2 is exact, π is widened
         assert_eq!(Interval::c(2.0).lo, 2.0);
         assert!(Interval::c(std::f64::consts::PI).lo < std::f64::consts::PI);
+    }
+
+    #[test]
+    fn a_reassociated_product_keeps_an_exact_zero_and_its_sign() {
+        let (z, x) = (Envelope::from_f32(0.0), Envelope::from_f32(1e-30));
+        let big = Envelope::from_f32(36.0);
+        let product = |f: &[Envelope]| {
+            let cols: Vec<&[Envelope]> = f.iter().map(std::slice::from_ref).collect();
+            Envelope::reassociated_product(&cols, &vec![false; f.len()]).unwrap()[0]
+        };
+        // a factor exactly 0: every order gives exactly 0, even with partial products that may
+        // be subnormal (1e-30 · 36 · 1e-30)
+        assert_eq!(product(&[x, z, big, x]), z);
+        // factors ≥ 0, one of them possibly 0 or subnormal: never below 0
+        let near_zero = Envelope::new(0.0, 0.5);
+        assert!(product(&[near_zero, x, big, x]).lo >= 0.0);
+        assert!(product(&[-near_zero, x, big]).hi <= 0.0);
     }
 
     #[test]

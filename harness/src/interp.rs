@@ -354,6 +354,13 @@ impl<'m> Interp<'m> {
             match stmt {
                 S::Emit(range) => {
                     for h in range.clone() {
+                        if R::REASSOCIATES && !fr.bounds_own_chain[h.index()] {
+                            // an inner operation of a chain whose head bounds it: evaluated only
+                            // if the head needs its source order (and then from this emit's
+                            // operands, not a loop's earlier pass)
+                            fr.exprs[h.index()] = None;
+                            continue;
+                        }
                         let v = self.eval_uncached(f, fr, h, n)?;
                         fr.exprs[h.index()] = Some(v);
                     }
@@ -739,10 +746,15 @@ impl<'m> Interp<'m> {
                 }
             }
             E::Binary { op, left, right } => {
-                let a = self.eval(f, fr, *left, n)?;
-                let b = self.eval(f, fr, *right, n)?;
-                let v = binary(*op, &a, &b, span)?;
-                self.reassociated(f, fr, h, v, n)?
+                if let Some(bound) = self.chain_bound(f, fr, h, n)? {
+                    // the bound holds the source order too: the chain's inner operations are
+                    // not evaluated
+                    Val::F(bound)
+                } else {
+                    let a = self.eval(f, fr, *left, n)?;
+                    let b = self.eval(f, fr, *right, n)?;
+                    binary(*op, &a, &b, span)?
+                }
             }
             E::Select {
                 condition,
@@ -1008,37 +1020,36 @@ impl<'m> Interp<'m> {
     }
 
     /// WGSL lets an implementation reassociate chains of + and − and of × and ÷ (§"Reassociation
-    /// and Fusion"): where `h` heads such a chain of three or more leaves, its value becomes the
-    /// hull of the source-order value and the scalar's bound for any order.
-    fn reassociated<R: Real>(
+    /// and Fusion"): where `h` heads such a chain of three or more leaves, the scalar's bound for
+    /// any order, the source order's among them. `None` where `h` heads no chain, or the scalar
+    /// bounds none.
+    fn chain_bound<R: Real>(
         &self,
         f: &Function,
         fr: &mut Frame<R>,
         h: Handle<naga::Expression>,
-        v: Val<R>,
         n: usize,
-    ) -> Res<Val<R>> {
-        let Val::F(cols) = v else { return Ok(v) };
-        if !fr.bounds_own_chain[h.index()] {
-            return Ok(Val::F(cols));
+    ) -> Res<Option<Vec<Vec<R>>>> {
+        if !R::REASSOCIATES || !fr.bounds_own_chain[h.index()] {
+            return Ok(None);
         }
         let E::Binary { op, .. } = f.expressions[h] else {
-            return Ok(Val::F(cols));
+            return Ok(None);
         };
         let sum = matches!(op, Bo::Add | Bo::Subtract);
         if !sum && !matches!(op, Bo::Multiply | Bo::Divide) {
-            return Ok(Val::F(cols));
+            return Ok(None);
         }
         let mut leaves = Vec::new();
         chain_leaves(f, h, false, sum, &mut leaves, &mut Vec::new());
         if leaves.len() < 3 {
-            return Ok(Val::F(cols));
+            return Ok(None);
         }
         let mut held = Vec::with_capacity(leaves.len());
         for (l, _) in &leaves {
             let v = self.eval(f, fr, *l, n)?;
             if !matches!(&*v, Val::F(_)) {
-                return Ok(Val::F(cols));
+                return Ok(None);
             }
             held.push(v);
         }
@@ -1050,20 +1061,22 @@ impl<'m> Interp<'m> {
             })
             .collect();
         let flags: Vec<bool> = leaves.iter().map(|l| l.1).collect();
-        let mut out = cols;
-        for (k, col_k) in out.iter_mut().enumerate() {
+        // a scalar leaf of a vector chain stands for every component
+        let width = vals.iter().map(|v| v.len()).max().unwrap_or(1);
+        let mut out = Vec::with_capacity(width);
+        for k in 0..width {
             let leaf_cols: Vec<&[R]> = vals.iter().map(|v| col(v, k).as_slice()).collect();
             let any = if sum {
                 R::reassociated_sum(&leaf_cols, &flags)
             } else {
                 R::reassociated_product(&leaf_cols, &flags)
             };
-            match any {
-                Some(x) => *col_k = lanes::hull(col_k, &x),
-                None => return Ok(Val::F(out)),
-            }
+            let Some(bound) = any else {
+                return Ok(None);
+            };
+            out.push(bound);
         }
-        Ok(Val::F(out))
+        Ok(Some(out))
     }
 
     fn eval_const(&self, h: Handle<naga::Expression>, span: Option<u32>) -> Res<ConstVal> {
