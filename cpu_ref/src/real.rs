@@ -1227,17 +1227,23 @@ impl Real for Envelope {
         }
         Self::round(iv::atan2(self.ftz(), (xl, xh)), Acc::Ulp(4096.0))
     }
+    /// abs, min and max return one of their flushed operands' ends, which are f32 values, in
+    /// range, and neither a positive subnormal lower end nor a negative subnormal upper end
+    /// (ftz flushed those): `round` would leave them as they are, so they skip it.
     #[inline(always)]
     fn abs(self) -> Self {
-        Self::round(pair::abs(self.ftz()), Acc::Exact).unless(self.unbounded())
+        let (lo, hi) = pair::abs(self.ftz());
+        Envelope::new(lo, hi).unless(self.unbounded())
     }
     #[inline(always)]
     fn min(self, o: Self) -> Self {
-        self.bin(o, iv::min)
+        let (lo, hi) = iv::min(self.ftz(), o.ftz());
+        Envelope::new(lo, hi).unless(self.unbounded() | o.unbounded())
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
-        self.bin(o, iv::max)
+        let (lo, hi) = iv::max(self.ftz(), o.ftz());
+        Envelope::new(lo, hi).unless(self.unbounded() | o.unbounded())
     }
     fn floor(self) -> Self {
         self.unary(Acc::Exact, |i| iv::floor_like(i, f64::floor))
@@ -1659,6 +1665,41 @@ mod tests {
         // the constants of the reference likewise: 2 is exact, π is widened
         assert_eq!(Interval::c(2.0).lo, 2.0);
         assert!(Interval::c(std::f64::consts::PI).lo < std::f64::consts::PI);
+    }
+
+    #[test]
+    fn abs_min_and_max_need_no_rounding() {
+        // their ends are operands' flushed ends: rounding them changes nothing, subnormals and
+        // infinities included
+        let mut rng = crate::truth::sampling::Rng::new(11);
+        let mut end = || {
+            let x = match rng.below(6) {
+                0 => 0.0,
+                1 => (rng.uniform() - 0.5) * 4.0 * F32_TINY,
+                2 => f32::MAX as f64,
+                3 => INF,
+                _ => (rng.uniform() - 0.5) * 2f64.powi(rng.below(60) as i32 - 30),
+            };
+            x as f32 as f64
+        };
+        for _ in 0..20_000 {
+            let (a, b, c, d) = (end(), end(), end(), end());
+            let x = Envelope::new(a.min(b), a.max(b));
+            let y = Envelope::new(c.min(d), c.max(d));
+            let rounded = |i: iv::I, bad: bool| Envelope::round(i, Acc::Exact).unless(bad);
+            let bad = x.unbounded() | y.unbounded();
+            assert_eq!(x.abs(), rounded(pair::abs(x.ftz()), x.unbounded()), "{x:?}");
+            assert_eq!(
+                x.min(y),
+                rounded(iv::min(x.ftz(), y.ftz()), bad),
+                "{x:?} {y:?}"
+            );
+            assert_eq!(
+                x.max(y),
+                rounded(iv::max(x.ftz(), y.ftz()), bad),
+                "{x:?} {y:?}"
+            );
+        }
     }
 
     #[test]
