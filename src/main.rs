@@ -84,8 +84,14 @@ pub struct ShaderArgs {
     pub shaders: Vec<PathBuf>,
 }
 
+/// The interpreter allocates a column per operation and frees it a few operations later, on
+/// every thread, hundreds of times per batch. glibc's allocator gave a quarter of the envelope
+/// interpretation's time to page faults and arena locks (perf on brdf_standard); mimalloc's
+/// thread-local free lists keep that memory at hand.
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 fn main() -> ExitCode {
-    harness::allocator::keep_freed_memory();
     let cli = Cli::parse();
     let r = match cli.command {
         Command::Check(a) => cli_check::run(a),

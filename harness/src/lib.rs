@@ -1,7 +1,6 @@
 //! pbrcheck's machinery: the GPU device, shader sources and reflection, the kernel registry, the
 //! naga interpreter, batched dispatch, verdicts, cases and reports.
 
-pub mod allocator;
 pub mod approximation;
 pub mod bake;
 pub mod cases;

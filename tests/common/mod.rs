@@ -5,14 +5,15 @@ use harness::gpu::Gpu;
 use harness::shader::{Program, Source};
 use std::sync::OnceLock;
 
+/// The allocator pbrcheck runs with (src/main.rs says why).
+#[global_allocator]
+static ALLOCATOR: mimalloc::MiMalloc = mimalloc::MiMalloc;
+
 pub fn gpu() -> &'static Gpu {
     static GPU: OnceLock<Gpu> = OnceLock::new();
-    GPU.get_or_init(|| {
-        harness::allocator::keep_freed_memory();
-        match Gpu::open(None) {
-            Ok(g) => g,
-            Err(e) => panic!("the tests need a Vulkan adapter: {e}"),
-        }
+    GPU.get_or_init(|| match Gpu::open(None) {
+        Ok(g) => g,
+        Err(e) => panic!("the tests need a Vulkan adapter: {e}"),
     })
 }
 
