@@ -356,8 +356,9 @@ impl<'m> Interp<'m> {
                     for h in range.clone() {
                         if R::REASSOCIATES && !fr.bounds_own_chain[h.index()] {
                             // an inner operation of a chain whose head bounds it: evaluated only
-                            // if the head needs its source order (and then from this emit's
-                            // operands, not a loop's earlier pass)
+                            // if the head falls back to its source order (a chain over values
+                            // that are not floats), and then from this emit's operands, not from
+                            // a loop's earlier pass
                             fr.exprs[h.index()] = None;
                             continue;
                         }
