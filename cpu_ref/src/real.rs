@@ -868,6 +868,13 @@ impl Envelope {
     fn bin(self, o: Self, f: fn(iv::I, iv::I) -> iv::I) -> Self {
         Self::round(f(self.ftz(), o.ftz()), Acc::Exact).unless(self.unbounded() | o.unbounded())
     }
+    /// A binary operation whose ends are ends of its flushed operands (min, max): no rounding
+    /// moves them (see `abs`).
+    #[inline(always)]
+    fn pick(self, o: Self, f: fn(iv::I, iv::I) -> iv::I) -> Self {
+        let (lo, hi) = f(self.ftz(), o.ftz());
+        Envelope::new(lo, hi).unless(self.unbounded() | o.unbounded())
+    }
 }
 
 // ---------------------------------------------------------------- operators
@@ -1237,13 +1244,11 @@ impl Real for Envelope {
     }
     #[inline(always)]
     fn min(self, o: Self) -> Self {
-        let (lo, hi) = iv::min(self.ftz(), o.ftz());
-        Envelope::new(lo, hi).unless(self.unbounded() | o.unbounded())
+        self.pick(o, iv::min)
     }
     #[inline(always)]
     fn max(self, o: Self) -> Self {
-        let (lo, hi) = iv::max(self.ftz(), o.ftz());
-        Envelope::new(lo, hi).unless(self.unbounded() | o.unbounded())
+        self.pick(o, iv::max)
     }
     fn floor(self) -> Self {
         self.unary(Acc::Exact, |i| iv::floor_like(i, f64::floor))

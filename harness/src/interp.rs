@@ -1034,13 +1034,9 @@ impl<'m> Interp<'m> {
         if !R::REASSOCIATES || !fr.bounds_own_chain[h.index()] {
             return Ok(None);
         }
-        let E::Binary { op, .. } = f.expressions[h] else {
+        let Some(sum) = chain_kind(&f.expressions[h]) else {
             return Ok(None);
         };
-        let sum = matches!(op, Bo::Add | Bo::Subtract);
-        if !sum && !matches!(op, Bo::Multiply | Bo::Divide) {
-            return Ok(None);
-        }
         let mut leaves = Vec::new();
         chain_leaves(f, h, false, sum, &mut leaves, &mut Vec::new());
         if leaves.len() < 3 {
@@ -1144,26 +1140,28 @@ fn chain_leaves(
     let e = &f.expressions[h];
     let room = out.len() + 2 <= MAX_CHAIN;
     let (left, right, flip_right) = match *e {
-        E::Binary { op, left, right } if room => match (sum, op) {
-            (true, Bo::Add) | (false, Bo::Multiply) => (left, right, flip),
-            (true, Bo::Subtract) | (false, Bo::Divide) => (left, right, !flip),
-            _ => return out.push((h, flip)),
-        },
+        E::Binary { op, left, right } if room && chain_kind(e) == Some(sum) => {
+            (left, right, flip ^ matches!(op, Bo::Subtract | Bo::Divide))
+        }
         _ => return out.push((h, flip)),
     };
     for (x, flip) in [(left, flip), (right, flip_right)] {
-        if is_chain_op(&f.expressions[x], sum) {
+        if chain_kind(&f.expressions[x]) == Some(sum) {
             inner.push(x);
         }
         chain_leaves(f, x, flip, sum, out, inner);
     }
 }
 
-fn is_chain_op(e: &E, sum: bool) -> bool {
+/// The chain an operation belongs to: `Some(true)` for + and −, `Some(false)` for × and ÷.
+fn chain_kind(e: &E) -> Option<bool> {
     match *e {
-        E::Binary { op, .. } if sum => matches!(op, Bo::Add | Bo::Subtract),
-        E::Binary { op, .. } => matches!(op, Bo::Multiply | Bo::Divide),
-        _ => false,
+        E::Binary { op, .. } => match op {
+            Bo::Add | Bo::Subtract => Some(true),
+            Bo::Multiply | Bo::Divide => Some(false),
+            _ => None,
+        },
+        _ => None,
     }
 }
 
@@ -1180,14 +1178,12 @@ fn reassociation_heads(f: &Function) -> Vec<bool> {
         if !own[h.index()] {
             continue;
         }
-        for sum in [true, false] {
-            if is_chain_op(e, sum) {
-                inner.clear();
-                chain_leaves(f, h, false, sum, &mut Vec::new(), &mut inner);
-                for x in &inner {
-                    if !f.named_expressions.contains_key(x) {
-                        own[x.index()] = false;
-                    }
+        if let Some(sum) = chain_kind(e) {
+            inner.clear();
+            chain_leaves(f, h, false, sum, &mut Vec::new(), &mut inner);
+            for x in &inner {
+                if !f.named_expressions.contains_key(x) {
+                    own[x.index()] = false;
                 }
             }
         }
