@@ -69,43 +69,52 @@ fn cross3(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
 /// rounding.
 pub(super) const NORMALIZED_L_ERROR: f64 = 25.0 * U;
 
+/// h = normalize(v + l) as the envelope sees it when l is known to δl per component.
+struct HalfVector {
+    /// |v + l|², against brdf_standard's switch to h = n at 1e-6.
+    len2: f64,
+    h: [f64; 3],
+    /// The half-width of h's box, per component.
+    dh: [f64; 3],
+}
+
 /// The envelope bounds each component of a vector on its own: interval arithmetic does not know
 /// that |h| = 1, so the errors below are per component (boxes), not angles. A box of half-width
 /// δl around l becomes, through h = (v + l) inverseSqrt(|v + l|²), a box of half-width
 /// δh_i = (δl / |v + l|) (1 + |h_i| ‖h‖₁): k δl from the component itself, and |h_i| δs / (2s)
-/// from the length, where s = |v + l|² moves by 2 ‖v + l‖₁ δl. None where brdf_standard takes
-/// h = n (|v + l|² ≤ 1e-6): that h is exact.
-fn half_vector_box(g: &Geometry, l: [f64; 3], dl: f64) -> Option<([f64; 3], [f64; 3])> {
+/// from the length, where s = |v + l|² moves by 2 ‖v + l‖₁ δl. Where brdf_standard takes h = n
+/// (|v + l|² ≤ 1e-6) that h is exact.
+fn half_vector_box(g: &Geometry, l: [f64; 3], dl: f64) -> HalfVector {
     let v = f64s(g.v);
     let s = [v[0] + l[0], v[1] + l[1], v[2] + l[2]];
     let len2 = dot3(s, s);
     if len2 <= 1e-6 {
-        return None;
+        return HalfVector {
+            len2,
+            h: [0.0, 0.0, 1.0],
+            dh: [0.0; 3],
+        };
     }
     let len = len2.sqrt();
     let h = s.map(|x| x / len);
     let h1 = h.iter().map(|x| x.abs()).sum::<f64>();
-    Some((h, h.map(|x| dl / len * (1.0 + x.abs() * h1))))
+    let dh = h.map(|x| dl / len * (1.0 + x.abs() * h1));
+    HalfVector { len2, h, dh }
 }
 
 /// A sharp GGX lobe magnifies the error δl of a light direction the kernel computes itself.
 /// D_GGX_Lagrange's bracket b = |n × h|² + (α ⟨n·h⟩)² = h_x² + h_y² + α² h_z² (n = +z) moves by
 /// δb = 2 (|h_x| δh_x + |h_y| δh_y + α² |h_z| δh_z) over h's box (half_vector_box), and D ∝ b⁻²
-/// by 2 δb / b on each side: an envelope 4 δb / b wide, relative. Per
-/// component, this bites even where D is flat in angle: the two squares move together on the
-/// sphere but not in the box. (The brdf kernels take l as an exact argument and are not
-/// affected.)
-fn lobe_width(g: &Geometry, l: [f64; 3], dl: f64) -> f64 {
-    let v = f64s(g.v);
-    let len2 = (0..3).map(|i| (v[i] + l[i]).powi(2)).sum::<f64>();
+/// by 2 δb / b on each side: an envelope 4 δb / b wide, relative. Per component, this bites even
+/// where D is flat in angle: the two squares move together on the sphere but not in the box.
+/// (The brdf kernels take l as an exact argument and are not affected.)
+fn lobe_width(g: &Geometry, half: &HalfVector) -> f64 {
     // brdf_standard's switch to h = n at |v + l|² = 1e-6; its f32 test is uncertain only within
     // a few ULP of that, far inside this band
-    if (len2 - 1e-6).abs() <= 1e-6 / 1024.0 {
+    if (half.len2 - 1e-6).abs() <= 1e-6 / 1024.0 {
         return f64::INFINITY;
     }
-    let Some((h, dh)) = half_vector_box(g, l, dl) else {
-        return 0.0;
-    };
+    let (h, dh) = (half.h, half.dh);
     let r = (g.r as f64).clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let a2 = r.powi(4);
     let b = h[0] * h[0] + h[1] * h[1] + a2 * h[2] * h[2];
@@ -118,8 +127,8 @@ fn lobe_width(g: &Geometry, l: [f64; 3], dl: f64) -> f64 {
 /// relative, and F by (f90 − f0) Fc times that: an envelope 10 f90 Fc δu / ((1 − u) F) wide in
 /// the worst channel. It bites where F is mostly f90 Fc (a channel with f0 ≈ 0) and where v and l
 /// are nearly opposite, so that |v + l| is small.
-fn fresnel_width(g: &Geometry, l: [f64; 3], dl: f64, f0: [f64; 3], f90: f64) -> f64 {
-    let (h, dh) = half_vector_box(g, l, dl).unwrap_or(([0.0, 0.0, 1.0], [0.0; 3]));
+fn fresnel_width(half: &HalfVector, l: [f64; 3], dl: f64, f0: [f64; 3], f90: f64) -> f64 {
+    let (h, dh) = (half.h, half.dh);
     let u = dot3(l, h).clamp(0.0, 1.0);
     let fc = (1.0 - u).powi(5);
     let du = (0..3)
@@ -158,10 +167,10 @@ pub(super) fn material_fresnel(g: &Geometry) -> ([f64; 3], f64) {
 /// brdf_standard lit from to_light: the lobe's and Fresnel's widths for normalize's error, held
 /// together to two LIGHT_SHAREs (to first order the widths of a product's factors add).
 pub(super) fn brdf_stable_from(g: &Geometry, to_light: [f32; 3]) -> bool {
-    let l = unit(to_light);
+    let (l, dl) = (unit(to_light), NORMALIZED_L_ERROR);
     let (f0, f90) = material_fresnel(g);
-    lobe_width(g, l, NORMALIZED_L_ERROR) + fresnel_width(g, l, NORMALIZED_L_ERROR, f0, f90)
-        <= 2.0 * LIGHT_SHARE
+    let half = half_vector_box(g, l, dl);
+    lobe_width(g, &half) + fresnel_width(&half, l, dl, f0, f90) <= 2.0 * LIGHT_SHARE
 }
 
 pub(super) fn unit(v: [f32; 3]) -> [f64; 3] {
@@ -280,7 +289,9 @@ fn lobe_at_stable(g: &Geometry, l: [f64; 3], dl: f64) -> bool {
     } else {
         f64::INFINITY
     };
-    cosine + lobe_width(g, l, dl) + fresnel_width(g, l, dl, f0, g.f90 as f64) <= 3.0 * LIGHT_SHARE
+    let half = half_vector_box(g, l, dl);
+    cosine + lobe_width(g, &half) + fresnel_width(&half, l, dl, f0, g.f90 as f64)
+        <= 3.0 * LIGHT_SHARE
 }
 
 /// Karis's sphere specular computes l itself, from the representative point
@@ -402,8 +413,8 @@ pub(super) const TUBE_STABLE: Domain = Domain {
 /// (20u): the in-plane direction carries 100u (r's 43u, r·m's 55u), q F (100u + 20u) + 12u|c|.
 /// Pulled back to the disk, p carries R(2 δq/|o| + 10u) + 4u|c|; inside it, δq + 4u(|c| + |o|).
 /// l = p/|p| carries that as normalized_error says. With the disk's illuminance held to 2⁻¹⁴
-/// (its edge-on term 32u/cos ψ: cos ψ ≥ 2⁻⁵) and the cap clear of the horizon, the lobe takes the rest, as
-/// lobe_at_stable says.
+/// (its edge-on term 32u/cos ψ: cos ψ ≥ 2⁻⁵) and the cap clear of the horizon, the lobe takes
+/// the rest, as lobe_at_stable says.
 fn disk_specular_stable(p: &Phys, g: &Geometry) -> bool {
     let (cos_theta, s2) = cap_geometry(g, true);
     p.light.size > 0.0
@@ -476,8 +487,7 @@ fn representative_direction(g: &Geometry, face: Face) -> ([f64; 3], f64) {
 /// Where v + l, l known to δl, is clearly on one side of brdf's switch to h = n at
 /// |v + l|² = 1e-6: on the other side normalize(v + l) of a possible zero has no bound.
 fn half_vector_determinate(g: &Geometry, l: [f64; 3], dl: f64) -> bool {
-    let v = f64s(g.v);
-    let s = (0..3).map(|i| (v[i] + l[i]).powi(2)).sum::<f64>().sqrt();
+    let s = half_vector_box(g, l, dl).len2.sqrt();
     let e = 2.0 * 3f64.sqrt() * dl;
     s > 1e-3 + e || s + e < 1e-3
 }
