@@ -10,6 +10,11 @@
 //! scalar register, and Rust neither reassociates nor contracts floating-point arithmetic, so
 //! every [`Isa`] returns the same values (the tests at the end hold them to it).
 //!
+//! On AVX-512, the sums and products of the two interval types (with mix, the cross product's
+//! terms, and the interval's dot products) run as kernels of their own (avx512.rs) that round each
+//! end with the instruction instead of from a residual. They give the same bits too, but for one
+//! case stated there (an interval product below 2⁻⁹⁰⁰, which they round one f64 step tighter).
+//!
 //! A loop's lane function is `#[inline(always)]`, and so is every operation of the two interval
 //! types: a closure handed to a generic loop would be a function of its own, called from three
 //! copies, and would not inline into the wide one. [`map`], [`zip`] and [`zip3`] are those
@@ -176,21 +181,42 @@ pub fn zip3<A: Copy, B: Copy, C: Copy, U>(
 
 // ---------------------------------------------------------------- the operations of a Real
 
+/// `pub fn name(columns) -> Vec<R>`: on AVX-512, the kernel that rounds with the instruction
+/// where R has one (avx512.rs), else the lanes' loop.
+macro_rules! with_kernel {
+    ($(#[$m:meta])* pub fn $name:ident = $lanes:ident($($a:ident),+)) => {
+        $(#[$m])*
+        #[allow(clippy::too_many_arguments)]
+        pub fn $name<R: Real>($($a: &[R]),+) -> Vec<R> {
+            #[cfg(target_arch = "x86_64")]
+            if current() == Isa::Avx512 {
+                if let Some(v) = crate::avx512::$name($($a),+) {
+                    return v;
+                }
+            }
+            $lanes($($a),+)
+        }
+    };
+}
+
 lane_op!(
-    pub fn add<R: Real>(a: R, b: R) -> R {
+    fn add_lanes<R: Real>(a: R, b: R) -> R {
         a + b
     }
 );
+with_kernel!(pub fn add = add_lanes(a, b));
 lane_op!(
-    pub fn sub<R: Real>(a: R, b: R) -> R {
+    fn sub_lanes<R: Real>(a: R, b: R) -> R {
         a - b
     }
 );
+with_kernel!(pub fn sub = sub_lanes(a, b));
 lane_op!(
-    pub fn mul<R: Real>(a: R, b: R) -> R {
+    fn mul_lanes<R: Real>(a: R, b: R) -> R {
         a * b
     }
 );
+with_kernel!(pub fn mul = mul_lanes(a, b));
 lane_op!(
     pub fn div<R: Real>(a: R, b: R) -> R {
         a / b
@@ -232,10 +258,11 @@ lane_op!(
     }
 );
 lane_op!(
-    pub fn mix<R: Real>(a: R, b: R, t: R) -> R {
+    fn mix_lanes<R: Real>(a: R, b: R, t: R) -> R {
         a.mix(b, t)
     }
 );
+with_kernel!(pub fn mix = mix_lanes(a, b, t));
 lane_op!(
     pub fn hull<R: Real>(a: R, b: R) -> R {
         a.hull(b)
@@ -278,45 +305,53 @@ lane_op!(
 );
 lane_op!(
     /// a·b − c·d: one component of a cross product.
-    pub fn cross_term<R: Real>(a: R, b: R, c: R, d: R) -> R {
+    fn cross_term_lanes<R: Real>(a: R, b: R, c: R, d: R) -> R {
         a * b - c * d
     }
 );
+with_kernel!(pub fn cross_term = cross_term_lanes(a, b, c, d));
 lane_op!(
-    pub fn dot2<R: Real>(x0: R, x1: R, y0: R, y1: R) -> R {
+    fn dot2_lanes<R: Real>(x0: R, x1: R, y0: R, y1: R) -> R {
         R::dot(&[x0, x1], &[y0, y1])
     }
 );
+with_kernel!(pub fn dot2 = dot2_lanes(x0, x1, y0, y1));
 lane_op!(
-    pub fn dot3<R: Real>(x0: R, x1: R, x2: R, y0: R, y1: R, y2: R) -> R {
+    fn dot3_lanes<R: Real>(x0: R, x1: R, x2: R, y0: R, y1: R, y2: R) -> R {
         R::dot(&[x0, x1, x2], &[y0, y1, y2])
     }
 );
+with_kernel!(pub fn dot3 = dot3_lanes(x0, x1, x2, y0, y1, y2));
 lane_op!(
-    pub fn dot4<R: Real>(x0: R, x1: R, x2: R, x3: R, y0: R, y1: R, y2: R, y3: R) -> R {
+    fn dot4_lanes<R: Real>(x0: R, x1: R, x2: R, x3: R, y0: R, y1: R, y2: R, y3: R) -> R {
         R::dot(&[x0, x1, x2, x3], &[y0, y1, y2, y3])
     }
 );
+with_kernel!(pub fn dot4 = dot4_lanes(x0, x1, x2, x3, y0, y1, y2, y3));
 lane_op!(
-    pub fn sum_of_squares1<R: Real>(x0: R) -> R {
+    fn sum_of_squares1_lanes<R: Real>(x0: R) -> R {
         R::sum_of_squares(&[x0])
     }
 );
+with_kernel!(pub fn sum_of_squares1 = sum_of_squares1_lanes(x0));
 lane_op!(
-    pub fn sum_of_squares2<R: Real>(x0: R, x1: R) -> R {
+    fn sum_of_squares2_lanes<R: Real>(x0: R, x1: R) -> R {
         R::sum_of_squares(&[x0, x1])
     }
 );
+with_kernel!(pub fn sum_of_squares2 = sum_of_squares2_lanes(x0, x1));
 lane_op!(
-    pub fn sum_of_squares3<R: Real>(x0: R, x1: R, x2: R) -> R {
+    fn sum_of_squares3_lanes<R: Real>(x0: R, x1: R, x2: R) -> R {
         R::sum_of_squares(&[x0, x1, x2])
     }
 );
+with_kernel!(pub fn sum_of_squares3 = sum_of_squares3_lanes(x0, x1, x2));
 lane_op!(
-    pub fn sum_of_squares4<R: Real>(x0: R, x1: R, x2: R, x3: R) -> R {
+    fn sum_of_squares4_lanes<R: Real>(x0: R, x1: R, x2: R, x3: R) -> R {
         R::sum_of_squares(&[x0, x1, x2, x3])
     }
 );
+with_kernel!(pub fn sum_of_squares4 = sum_of_squares4_lanes(x0, x1, x2, x3));
 
 #[cfg(test)]
 mod tests {
@@ -445,8 +480,65 @@ mod tests {
                 let scalar_lt: Vec<Tri> = (0..n).map(|i| ea[i].lt(eb[i])).collect();
                 same(&w, &lt(&ea, &eb), &scalar_lt);
 
+                let scalar_cross: Vec<Envelope> =
+                    (0..n).map(|i| ea[i] * eb[i] - ec[i] * ea[i]).collect();
+                same(
+                    &w,
+                    &bits(&cross_term(&ea, &eb, &ec, &ea)),
+                    &bits(&scalar_cross),
+                );
+
                 same(&w, &bits(&add(&ia, &ib)), &scalar(&ia, &ib, |x, y| x + y));
+                same(&w, &bits(&sub(&ia, &ib)), &scalar(&ia, &ib, |x, y| x - y));
                 same(&w, &bits(&mul(&ia, &ib)), &scalar(&ia, &ib, |x, y| x * y));
+                let each = |f: &dyn Fn(usize) -> Interval| (0..n).map(f).collect::<Vec<_>>();
+                let (a, b, c) = (&ia, &ib, &ic);
+                same(
+                    &w,
+                    &bits(&mix(a, b, c)),
+                    &bits(&each(&|i| a[i].mix(b[i], c[i]))),
+                );
+                same(
+                    &w,
+                    &bits(&cross_term(a, b, c, a)),
+                    &bits(&each(&|i| a[i] * b[i] - c[i] * a[i])),
+                );
+                same(
+                    &w,
+                    &bits(&dot2(a, b, c, a)),
+                    &bits(&each(&|i| Interval::dot(&[a[i], b[i]], &[c[i], a[i]]))),
+                );
+                same(
+                    &w,
+                    &bits(&dot3(a, b, c, c, a, b)),
+                    &bits(&each(&|i| {
+                        Interval::dot(&[a[i], b[i], c[i]], &[c[i], a[i], b[i]])
+                    })),
+                );
+                same(
+                    &w,
+                    &bits(&dot4(a, b, c, a, c, a, b, b)),
+                    &bits(&each(&|i| {
+                        Interval::dot(&[a[i], b[i], c[i], a[i]], &[c[i], a[i], b[i], b[i]])
+                    })),
+                );
+                same(
+                    &w,
+                    &bits(&sum_of_squares1(a)),
+                    &bits(&each(&|i| Interval::sum_of_squares(&[a[i]]))),
+                );
+                same(
+                    &w,
+                    &bits(&sum_of_squares2(a, b)),
+                    &bits(&each(&|i| Interval::sum_of_squares(&[a[i], b[i]]))),
+                );
+                same(
+                    &w,
+                    &bits(&sum_of_squares4(a, b, c, a)),
+                    &bits(&each(&|i| {
+                        Interval::sum_of_squares(&[a[i], b[i], c[i], a[i]])
+                    })),
+                );
                 same(&w, &bits(&div(&ia, &ib)), &scalar(&ia, &ib, |x, y| x / y));
                 let isq: Vec<Interval> = ia.iter().map(|&x| x.sqrt()).collect();
                 same(&w, &bits(&sqrt(&ia)), &bits(&isq));
@@ -455,6 +547,42 @@ mod tests {
                     .collect();
                 same(&w, &bits(&sum_of_squares3(&ia, &ib, &ic)), &bits(&idot));
             });
+        }
+    }
+
+    /// Below 2⁻⁹⁰⁰ an interval product may differ by instruction set (avx512.rs): each one still
+    /// holds the exact product, checked by FMA (whose residuals there are still normal f64s),
+    /// and none is wider than the portable one.
+    #[test]
+    fn tiny_interval_products_enclose_on_every_instruction_set() {
+        let a: Vec<Interval> = (1..=64)
+            .map(|k| Interval::new(k as f64 * 1.3e-141, k as f64 * 1.7e-141))
+            .collect();
+        let b: Vec<Interval> = (1..=64)
+            .map(|k| Interval::new(k as f64 * 2.9e-140, k as f64 * 3.1e-140))
+            .collect();
+        let portable = on(Isa::Portable, || mul(&a, &b));
+        for isa in available() {
+            let p = on(isa, || mul(&a, &b));
+            for i in 0..a.len() {
+                let (lo, hi) = (p[i].lo, p[i].hi);
+                assert!(
+                    lo > 0.0 && lo < 1e-270,
+                    "{isa:?}: {lo:e} is not a tiny product"
+                );
+                assert!(
+                    a[i].lo.mul_add(b[i].lo, -lo) >= 0.0,
+                    "{isa:?}, lane {i}: {lo:e}"
+                );
+                assert!(
+                    a[i].hi.mul_add(b[i].hi, -hi) <= 0.0,
+                    "{isa:?}, lane {i}: {hi:e}"
+                );
+                assert!(
+                    portable[i].lo <= lo && hi <= portable[i].hi,
+                    "{isa:?}, lane {i}"
+                );
+            }
         }
     }
 

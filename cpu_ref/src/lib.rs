@@ -4,6 +4,7 @@
 
 pub mod area;
 pub mod area_sampling;
+mod avx512;
 pub mod brdf;
 pub mod cubemap;
 pub mod ibl;

@@ -745,6 +745,7 @@ fn f32_up(x: f64) -> f64 {
 
 /// A tight f64 interval: what an expression means mathematically.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Interval {
     pub lo: f64,
     pub hi: f64,
@@ -782,6 +783,7 @@ impl Interval {
 
 /// Every value a conforming WGSL f32 implementation may return.
 #[derive(Clone, Copy, Debug, PartialEq)]
+#[repr(C)]
 pub struct Envelope {
     pub lo: f64,
     pub hi: f64,

@@ -1,0 +1,404 @@
+//! AVX-512 column kernels for the interval operations the interpreter runs most: the sums and
+//! products of [`Envelope`] and [`Interval`].
+//!
+//! The portable operations (real.rs) round an f64 end toward −∞ or +∞ from an exact residual
+//! (TwoSum, or an FMA) and one step of the bit pattern, and an f64 to the f32 grid by a nearest
+//! conversion and one step: about fifteen instructions an end. AVX-512 rounds each instruction
+//! the way it is told (embedded rounding, `{rd-sae}` and `{ru-sae}`), so here an end is one
+//! instruction. The results are the portable operations' bits, lane for lane (the tests in
+//! lanes.rs hold every instruction set to the scalar operations), with one exception, stated at
+//! [`interval_mul`].
+//!
+//! A vector holds four intervals as they lie in memory, `[lo, hi, lo, hi, ...]`: the even lanes
+//! are lower ends and round down, the odd lanes upper ends and round up.
+
+#![cfg(target_arch = "x86_64")]
+
+use crate::{Envelope, Interval, Real};
+use std::any::TypeId;
+use std::arch::x86_64::*;
+
+const DOWN: i32 = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
+const UP: i32 = _MM_FROUND_TO_POS_INF | _MM_FROUND_NO_EXC;
+/// The upper ends' lanes.
+const HI: __mmask8 = 0xAA;
+const LO: __mmask8 = 0x55;
+/// `vfpclasspd`'s classes QNaN, SNaN, +∞ and −∞.
+const NONFINITE: i32 = 0x99;
+
+/// Both ends of an interval where either lane of its pair is set.
+#[inline(always)]
+fn pairs(m: __mmask8) -> __mmask8 {
+    m | ((m & HI) >> 1) | ((m & LO) << 1)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn indeterminate_where(x: __m512d, bad: __mmask8) -> __m512d {
+    let (n, p) = (f64::NEG_INFINITY, f64::INFINITY);
+    _mm512_mask_mov_pd(x, pairs(bad), _mm512_set_pd(p, n, p, n, p, n, p, n))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn nonfinite(x: __m512d) -> __mmask8 {
+    _mm512_fpclass_pd_mask::<NONFINITE>(x)
+}
+
+/// Each interval with its ends swapped: `[hi, lo, ...]`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn swapped(x: __m512d) -> __m512d {
+    _mm512_permute_pd::<0x55>(x)
+}
+
+/// WGSL's flush of subnormals: a lower end in (0, 2⁻¹²⁶) and an upper end in (−2⁻¹²⁶, 0) become
+/// 0 (`Envelope::ftz`, and the last step of `Envelope::round`).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn flushed(x: __m512d) -> __m512d {
+    let tiny = _mm512_set1_pd(f32::MIN_POSITIVE as f64);
+    // the upper ends negated, so that one test serves both
+    let signs = _mm512_castsi512_pd(_mm512_set_epi64(
+        i64::MIN,
+        0,
+        i64::MIN,
+        0,
+        i64::MIN,
+        0,
+        i64::MIN,
+        0,
+    ));
+    let y = _mm512_xor_pd(x, signs);
+    let m = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(y, _mm512_setzero_pd());
+    let m = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(m, y, tiny);
+    _mm512_mask_mov_pd(x, m, _mm512_setzero_pd())
+}
+
+/// The sum rounded outward: `pair::add`. An exact zero sum of a lower end is +0 there, as the
+/// nearest sum has it (rounding down gives −0).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn sum_outward(a: __m512d, b: __m512d) -> __m512d {
+    let s = _mm512_add_round_pd::<DOWN>(a, b);
+    let s = _mm512_mask_add_round_pd::<UP>(s, HI, a, b);
+    let zero = _mm512_mask_cmp_pd_mask::<_CMP_EQ_OQ>(LO, s, _mm512_setzero_pd());
+    _mm512_mask_add_pd(s, zero, a, b)
+}
+
+/// `pair::corners`: for each end, the two products that can be its extreme, in the lanes of the
+/// end: `(lower end's, upper end's)` factors of `a`'s lanes. x·y is least at y = lo where x ≥ 0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn corner_partners(a: __m512d, b: __m512d) -> (__m512d, __m512d) {
+    let b_lo = _mm512_movedup_pd(b);
+    let b_hi = _mm512_permute_pd::<0xFF>(b);
+    let nonnegative = _mm512_cmp_pd_mask::<_CMP_GE_OQ>(a, _mm512_setzero_pd());
+    (
+        _mm512_mask_blend_pd(nonnegative, b_hi, b_lo),
+        _mm512_mask_blend_pd(nonnegative, b_lo, b_hi),
+    )
+}
+
+/// The lesser of each pair's two lower-end products and the greater of its two upper-end ones,
+/// chosen as `pair::mn` and `pair::mx` choose (the second where they compare equal).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn least_and_greatest(low: __m512d, high: __m512d) -> __m512d {
+    // lane 2k: mn(low[2k], low[2k + 1]) = low[2k] where it is less, else low[2k + 1]
+    let other = swapped(low);
+    let lo = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_LT_OQ>(low, other), other, low);
+    // lane 2k + 1: mx(high[2k], high[2k + 1]) = high[2k] where it is greater, else high[2k + 1]
+    let other = swapped(high);
+    let hi = _mm512_mask_blend_pd(_mm512_cmp_pd_mask::<_CMP_GT_OQ>(other, high), high, other);
+    _mm512_mask_blend_pd(HI, lo, hi)
+}
+
+/// `Envelope::round` with `Acc::Exact`: each end to the f32 grid outward, overflow
+/// indeterminate, subnormal ends flushed.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn to_f32_grid(x: __m512d) -> (__m512d, __mmask8) {
+    let f = _mm512_cvt_roundpd_ps::<DOWN>(x);
+    let f = _mm512_mask_cvt_roundpd_ps::<UP>(f, HI, x);
+    let r = _mm512_cvtps_pd(f);
+    // the ends are f32 values or infinite now: out of range is infinite
+    (flushed(r), nonfinite(r))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_add(a: __m512d, b: __m512d) -> __m512d {
+    let bad = nonfinite(a) | nonfinite(b);
+    let (r, overflow) = to_f32_grid(sum_outward(flushed(a), flushed(b)));
+    indeterminate_where(r, bad | overflow)
+}
+
+/// −b: `pair::neg`, `[−hi, −lo]`.
+#[inline]
+#[target_feature(enable = "avx512f")]
+fn negated(b: __m512d) -> __m512d {
+    _mm512_castsi512_pd(_mm512_xor_si512(
+        _mm512_castpd_si512(swapped(b)),
+        _mm512_set1_epi64(i64::MIN),
+    ))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_sub(a: __m512d, b: __m512d) -> __m512d {
+    envelope_add(a, negated(b))
+}
+
+/// `f32_product`: the corners' nearest products (exact for f32 ends), then the f32 grid.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_mul(a: __m512d, b: __m512d) -> __m512d {
+    let bad = nonfinite(a) | nonfinite(b);
+    let (a, b) = (flushed(a), flushed(b));
+    let (for_lo, for_hi) = corner_partners(a, b);
+    let p = least_and_greatest(_mm512_mul_pd(a, for_lo), _mm512_mul_pd(a, for_hi));
+    let (r, overflow) = to_f32_grid(p);
+    indeterminate_where(r, bad | overflow)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_add(a: __m512d, b: __m512d) -> __m512d {
+    indeterminate_where(sum_outward(a, b), nonfinite(a) | nonfinite(b))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sub(a: __m512d, b: __m512d) -> __m512d {
+    interval_add(a, negated(b))
+}
+
+/// `pair::mul`, each corner product rounded down or up by the instruction. The exception: below
+/// 2⁻⁹⁰⁰ the portable product steps outward whether or not the product was exact (its FMA
+/// residual may have underflowed there), and this one rounds exactly, so there its end may be
+/// one f64 step tighter. Both enclose the product.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_mul(a: __m512d, b: __m512d) -> __m512d {
+    let (for_lo, for_hi) = corner_partners(a, b);
+    let low = _mm512_mul_round_pd::<DOWN>(a, for_lo);
+    let high = _mm512_mul_round_pd::<UP>(a, for_hi);
+    indeterminate_where(least_and_greatest(low, high), nonfinite(a) | nonfinite(b))
+}
+
+/// The products of the corners without the indeterminate test (for a chain that tests once).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_product(a: __m512d, b: __m512d) -> __m512d {
+    let (for_lo, for_hi) = corner_partners(a, b);
+    let low = _mm512_mul_round_pd::<DOWN>(a, for_lo);
+    let high = _mm512_mul_round_pd::<UP>(a, for_hi);
+    least_and_greatest(low, high)
+}
+
+/// `Interval::dot`: the products and sums, one indeterminate test at the end.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_dot<const N: usize>(x: [__m512d; N], y: [__m512d; N]) -> __m512d {
+    let mut s = interval_product(x[0], y[0]);
+    let mut bad = nonfinite(x[0]) | nonfinite(y[0]);
+    for k in 1..N {
+        s = sum_outward(s, interval_product(x[k], y[k]));
+        bad |= nonfinite(x[k]) | nonfinite(y[k]);
+    }
+    indeterminate_where(s, bad | nonfinite(s))
+}
+
+/// `Interval::sum_of_squares`: the dot product with itself, its lower end at least 0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sum_of_squares<const N: usize>(x: [__m512d; N]) -> __m512d {
+    let d = interval_dot(x, x);
+    let positive = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(d, _mm512_setzero_pd());
+    let r = _mm512_mask_mov_pd(d, LO & !positive, _mm512_setzero_pd());
+    indeterminate_where(r, nonfinite(d))
+}
+
+/// `Real::mix`: x·(1 − t) + y·t, each operation the scalar's.
+macro_rules! mix_of {
+    ($name:ident: $add:ident, $sub:ident, $mul:ident) => {
+        #[inline]
+        #[target_feature(enable = "avx512f,avx512dq")]
+        fn $name(x: __m512d, y: __m512d, t: __m512d) -> __m512d {
+            let one = _mm512_set1_pd(1.0);
+            $add($mul(x, $sub(one, t)), $mul(y, t))
+        }
+    };
+}
+mix_of!(envelope_mix: envelope_add, envelope_sub, envelope_mul);
+mix_of!(interval_mix: interval_add, interval_sub, interval_mul);
+
+/// a·b − c·d: one component of a cross product.
+macro_rules! cross_term_of {
+    ($name:ident: $sub:ident, $mul:ident) => {
+        #[inline]
+        #[target_feature(enable = "avx512f,avx512dq")]
+        fn $name(a: __m512d, b: __m512d, c: __m512d, d: __m512d) -> __m512d {
+            $sub($mul(a, b), $mul(c, d))
+        }
+    };
+}
+cross_term_of!(envelope_cross_term: envelope_sub, envelope_mul);
+cross_term_of!(interval_cross_term: interval_sub, interval_mul);
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_dot2(x0: __m512d, x1: __m512d, y0: __m512d, y1: __m512d) -> __m512d {
+    interval_dot([x0, x1], [y0, y1])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_dot3(
+    x0: __m512d,
+    x1: __m512d,
+    x2: __m512d,
+    y0: __m512d,
+    y1: __m512d,
+    y2: __m512d,
+) -> __m512d {
+    interval_dot([x0, x1, x2], [y0, y1, y2])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+#[allow(clippy::too_many_arguments)]
+fn interval_dot4(
+    x0: __m512d,
+    x1: __m512d,
+    x2: __m512d,
+    x3: __m512d,
+    y0: __m512d,
+    y1: __m512d,
+    y2: __m512d,
+    y3: __m512d,
+) -> __m512d {
+    interval_dot([x0, x1, x2, x3], [y0, y1, y2, y3])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sum_of_squares1(x0: __m512d) -> __m512d {
+    interval_sum_of_squares([x0])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sum_of_squares2(x0: __m512d, x1: __m512d) -> __m512d {
+    interval_sum_of_squares([x0, x1])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sum_of_squares3(x0: __m512d, x1: __m512d, x2: __m512d) -> __m512d {
+    interval_sum_of_squares([x0, x1, x2])
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn interval_sum_of_squares4(x0: __m512d, x1: __m512d, x2: __m512d, x3: __m512d) -> __m512d {
+    interval_sum_of_squares([x0, x1, x2, x3])
+}
+
+/// `$f` over columns of `$t`, four intervals at a time, the last vector masked.
+macro_rules! columns {
+    ($name:ident($($a:ident),+) = $f:ident on $t:ty) => {
+        #[target_feature(enable = "avx512f,avx512dq")]
+        #[allow(clippy::too_many_arguments)]
+        fn $name($($a: &[$t]),+) -> Vec<$t> {
+            let n = crate::lanes::common_len(&[$($a.len()),+]);
+            let mut out: Vec<$t> = Vec::with_capacity(n);
+            let po = out.as_mut_ptr() as *mut f64;
+            let mut i = 0;
+            // SAFETY: $t is two f64 (repr(C)); every load and store lies inside the first n
+            // elements of the columns and of out (the last ones masked to them), and out's n
+            // elements are all written before its length is set.
+            unsafe {
+                while i + 4 <= n {
+                    let r = $f($(_mm512_loadu_pd(($a.as_ptr() as *const f64).add(2 * i))),+);
+                    _mm512_storeu_pd(po.add(2 * i), r);
+                    i += 4;
+                }
+                if i < n {
+                    let m = ((1u32 << (2 * (n - i))) - 1) as __mmask8;
+                    let r = $f($(_mm512_maskz_loadu_pd(m, ($a.as_ptr() as *const f64).add(2 * i))),+);
+                    _mm512_mask_storeu_pd(po.add(2 * i), m, r);
+                }
+                out.set_len(n);
+            }
+            out
+        }
+    };
+}
+
+/// The columns as `T`, which `R` is.
+///
+/// # Safety
+/// `R` is `T`.
+unsafe fn cast<R, T>(a: &[R]) -> &[T] {
+    unsafe { std::slice::from_raw_parts(a.as_ptr() as *const T, a.len()) }
+}
+
+fn into_columns<T: 'static, R: 'static>(v: Vec<T>) -> Vec<R> {
+    assert_eq!(TypeId::of::<R>(), TypeId::of::<T>());
+    let mut v = std::mem::ManuallyDrop::new(v);
+    // SAFETY: R and T are one type (checked above)
+    unsafe { Vec::from_raw_parts(v.as_mut_ptr() as *mut R, v.len(), v.capacity()) }
+}
+
+/// `pub fn name<R>(columns) -> Option<Vec<R>>`: the kernel of R's type where it has one (the
+/// caller has checked that the CPU runs AVX-512), `None` for other scalars.
+macro_rules! kernels {
+    ($name:ident($($a:ident),+)
+        envelope: $e:ident = $ef:ident
+        interval: $i:ident = $if_:ident) => {
+        columns!($e($($a),+) = $ef on Envelope);
+        kernels!($name($($a),+) interval: $i = $if_; also
+            if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+                // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+                return Some(into_columns(unsafe { $e($(cast::<R, Envelope>($a)),+) }));
+            });
+    };
+    ($name:ident($($a:ident),+) interval: $i:ident = $if_:ident $(; also $($envelope:tt)+)?) => {
+        columns!($i($($a),+) = $if_ on Interval);
+        #[allow(clippy::too_many_arguments)]
+        pub fn $name<R: Real>($($a: &[R]),+) -> Option<Vec<R>> {
+            $($($envelope)+)?
+            if TypeId::of::<R>() == TypeId::of::<Interval>() {
+                // SAFETY: R is Interval, and the caller checked for AVX-512F and DQ.
+                return Some(into_columns(unsafe { $i($(cast::<R, Interval>($a)),+) }));
+            }
+            None
+        }
+    };
+}
+
+kernels!(add(a, b)
+    envelope: envelope_add_columns = envelope_add
+    interval: interval_add_columns = interval_add);
+kernels!(sub(a, b)
+    envelope: envelope_sub_columns = envelope_sub
+    interval: interval_sub_columns = interval_sub);
+kernels!(mul(a, b)
+    envelope: envelope_mul_columns = envelope_mul
+    interval: interval_mul_columns = interval_mul);
+kernels!(mix(a, b, t)
+    envelope: envelope_mix_columns = envelope_mix
+    interval: interval_mix_columns = interval_mix);
+kernels!(cross_term(a, b, c, d)
+    envelope: envelope_cross_term_columns = envelope_cross_term
+    interval: interval_cross_term_columns = interval_cross_term);
+kernels!(dot2(x0, x1, y0, y1)
+    interval: interval_dot2_columns = interval_dot2);
+kernels!(dot3(x0, x1, x2, y0, y1, y2)
+    interval: interval_dot3_columns = interval_dot3);
+kernels!(dot4(x0, x1, x2, x3, y0, y1, y2, y3)
+    interval: interval_dot4_columns = interval_dot4);
+kernels!(sum_of_squares1(x0)
+    interval: interval_sum_of_squares1_columns = interval_sum_of_squares1);
+kernels!(sum_of_squares2(x0, x1)
+    interval: interval_sum_of_squares2_columns = interval_sum_of_squares2);
+kernels!(sum_of_squares3(x0, x1, x2)
+    interval: interval_sum_of_squares3_columns = interval_sum_of_squares3);
+kernels!(sum_of_squares4(x0, x1, x2, x3)
+    interval: interval_sum_of_squares4_columns = interval_sum_of_squares4);
