@@ -9,8 +9,9 @@
 //! lanes.rs hold every instruction set to the scalar operations), with one exception, stated at
 //! [`interval_mul`].
 //!
-//! A vector holds four intervals as they lie in memory, `[lo, hi, lo, hi, ...]`: the even lanes
-//! are lower ends and round down, the odd lanes upper ends and round up.
+//! A vector holds four intervals as they lie in memory, `[lo, hi, lo, hi, ...]` (eight envelopes,
+//! as f32), and the even lanes are lower ends and round down, the odd lanes upper ends and round
+//! up.
 
 #![cfg(target_arch = "x86_64")]
 
@@ -52,29 +53,6 @@ fn swapped(x: __m512d) -> __m512d {
     _mm512_permute_pd::<0x55>(x)
 }
 
-/// WGSL's flush of subnormals: a lower end in (0, 2⁻¹²⁶) and an upper end in (−2⁻¹²⁶, 0) become
-/// 0 (`Envelope::ftz`, and the last step of `Envelope::round`).
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn flushed(x: __m512d) -> __m512d {
-    let tiny = _mm512_set1_pd(f32::MIN_POSITIVE as f64);
-    // the upper ends negated, so that one test serves both
-    let signs = _mm512_castsi512_pd(_mm512_set_epi64(
-        i64::MIN,
-        0,
-        i64::MIN,
-        0,
-        i64::MIN,
-        0,
-        i64::MIN,
-        0,
-    ));
-    let y = _mm512_xor_pd(x, signs);
-    let m = _mm512_cmp_pd_mask::<_CMP_GT_OQ>(y, _mm512_setzero_pd());
-    let m = _mm512_mask_cmp_pd_mask::<_CMP_LT_OQ>(m, y, tiny);
-    _mm512_mask_mov_pd(x, m, _mm512_setzero_pd())
-}
-
 /// The sum rounded outward: `pair::add`. An exact zero sum of a lower end is +0 there, as the
 /// nearest sum has it (rounding down gives −0).
 #[inline]
@@ -114,26 +92,6 @@ fn least_and_greatest(low: __m512d, high: __m512d) -> __m512d {
     _mm512_mask_blend_pd(HI, lo, hi)
 }
 
-/// `Envelope::round` with `Acc::Exact`: each end to the f32 grid outward, overflow
-/// indeterminate, subnormal ends flushed.
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn to_f32_grid(x: __m512d) -> (__m512d, __mmask8) {
-    let f = _mm512_cvt_roundpd_ps::<DOWN>(x);
-    let f = _mm512_mask_cvt_roundpd_ps::<UP>(f, HI, x);
-    let r = _mm512_cvtps_pd(f);
-    // the ends are f32 values or infinite now: out of range is infinite
-    (flushed(r), nonfinite(r))
-}
-
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_add(a: __m512d, b: __m512d) -> __m512d {
-    let bad = nonfinite(a) | nonfinite(b);
-    let (r, overflow) = to_f32_grid(sum_outward(flushed(a), flushed(b)));
-    indeterminate_where(r, bad | overflow)
-}
-
 /// −b: `pair::neg`, `[−hi, −lo]`.
 #[inline]
 #[target_feature(enable = "avx512f")]
@@ -142,24 +100,6 @@ fn negated(b: __m512d) -> __m512d {
         _mm512_castpd_si512(swapped(b)),
         _mm512_set1_epi64(i64::MIN),
     ))
-}
-
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_sub(a: __m512d, b: __m512d) -> __m512d {
-    envelope_add(a, negated(b))
-}
-
-/// `f32_product`: the corners' nearest products (exact for f32 ends), then the f32 grid.
-#[inline]
-#[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_mul(a: __m512d, b: __m512d) -> __m512d {
-    let bad = nonfinite(a) | nonfinite(b);
-    let (a, b) = (flushed(a), flushed(b));
-    let (for_lo, for_hi) = corner_partners(a, b);
-    let p = least_and_greatest(_mm512_mul_pd(a, for_lo), _mm512_mul_pd(a, for_hi));
-    let (r, overflow) = to_f32_grid(p);
-    indeterminate_where(r, bad | overflow)
 }
 
 #[inline]
@@ -185,6 +125,183 @@ fn interval_mul(a: __m512d, b: __m512d) -> __m512d {
     let low = _mm512_mul_round_pd::<DOWN>(a, for_lo);
     let high = _mm512_mul_round_pd::<UP>(a, for_hi);
     indeterminate_where(least_and_greatest(low, high), nonfinite(a) | nonfinite(b))
+}
+
+// The envelope's ends are f32 values (or infinite), so its kernels work on f32 lanes: eight
+// envelopes a vector instead of four, converted exactly on the way in (see `narrow`) and out. A directed f32
+// operation rounds the exact result once, as `f32_down` and `f32_up` do after the exact (or
+// outward-rounded) f64 result.
+
+/// Sixteen f32 lanes: the ends of eight envelopes.
+#[derive(Clone, Copy)]
+struct Ends(__m512);
+
+const HI16: __mmask16 = 0xAAAA;
+const LO16: __mmask16 = 0x5555;
+
+#[inline(always)]
+fn pairs16(m: __mmask16) -> __mmask16 {
+    m | ((m & HI16) >> 1) | ((m & LO16) << 1)
+}
+
+/// Two vectors of four envelopes as one of f32 ends: exact for ends on the f32 grid, which every
+/// envelope operation returns, and outward for any other (an `Envelope::new` of other values).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn narrow(a: __m512d, b: __m512d) -> Ends {
+    let outward =
+        |x: __m512d| _mm512_mask_cvt_roundpd_ps::<UP>(_mm512_cvt_roundpd_ps::<DOWN>(x), HI, x);
+    Ends(_mm512_insertf32x8::<1>(
+        _mm512_castps256_ps512(outward(a)),
+        outward(b),
+    ))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn widen(x: Ends) -> (__m512d, __m512d) {
+    (
+        _mm512_cvtps_pd(_mm512_castps512_ps256(x.0)),
+        _mm512_cvtps_pd(_mm512_extractf32x8_ps::<1>(x.0)),
+    )
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn nonfinite16(x: Ends) -> __mmask16 {
+    _mm512_fpclass_ps_mask::<NONFINITE>(x.0)
+}
+
+/// `flushed` on f32 ends.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn flushed16(x: Ends) -> Ends {
+    let tiny = _mm512_set1_ps(f32::MIN_POSITIVE);
+    // the upper ends (the high half of each 64 bits) negated, so that one test serves both
+    let y = _mm512_xor_ps(x.0, _mm512_castsi512_ps(_mm512_set1_epi64(i64::MIN)));
+    let m = _mm512_cmp_ps_mask::<_CMP_GT_OQ>(y, _mm512_setzero_ps());
+    let m = _mm512_mask_cmp_ps_mask::<_CMP_LT_OQ>(m, y, tiny);
+    Ends(_mm512_mask_mov_ps(x.0, m, _mm512_setzero_ps()))
+}
+
+/// Overflow and unbounded operands make the envelope indeterminate; subnormal ends flush.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn finished16(r: Ends, bad: __mmask16) -> Ends {
+    // a zero end is +0 (`Envelope::round`)
+    let r = flushed16(Ends(_mm512_add_ps(r.0, _mm512_setzero_ps())));
+    let bad = pairs16(bad | nonfinite16(r));
+    let (n, p) = (f32::NEG_INFINITY, f32::INFINITY);
+    let indeterminate = _mm512_castpd_ps(_mm512_set1_pd(f64::from_bits(
+        ((p.to_bits() as u64) << 32) | n.to_bits() as u64,
+    )));
+    Ends(_mm512_mask_mov_ps(r.0, bad, indeterminate))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_add16(a: Ends, b: Ends) -> Ends {
+    let bad = nonfinite16(a) | nonfinite16(b);
+    let (a, b) = (flushed16(a), flushed16(b));
+    let s = _mm512_add_round_ps::<DOWN>(a.0, b.0);
+    let s = _mm512_mask_add_round_ps::<UP>(s, HI16, a.0, b.0);
+    finished16(Ends(s), bad)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn negated16(b: Ends) -> Ends {
+    let swapped = _mm512_permute_ps::<0xB1>(b.0);
+    Ends(_mm512_castsi512_ps(_mm512_xor_si512(
+        _mm512_castps_si512(swapped),
+        _mm512_set1_epi32(i32::MIN),
+    )))
+}
+
+/// `f32_product` then `round`: the corner products rounded down for the lower end and up for
+/// the upper, the least and the greatest chosen as `pair::mn` and `pair::mx` choose.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_mul16(a: Ends, b: Ends) -> Ends {
+    let bad = nonfinite16(a) | nonfinite16(b);
+    let (a, b) = (flushed16(a), flushed16(b));
+    let (b_lo, b_hi) = (_mm512_moveldup_ps(b.0), _mm512_movehdup_ps(b.0));
+    let nonnegative = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(a.0, _mm512_setzero_ps());
+    let for_lo = _mm512_mask_blend_ps(nonnegative, b_hi, b_lo);
+    let for_hi = _mm512_mask_blend_ps(nonnegative, b_lo, b_hi);
+    let low = _mm512_mul_round_ps::<DOWN>(a.0, for_lo);
+    let high = _mm512_mul_round_ps::<UP>(a.0, for_hi);
+    let other = _mm512_permute_ps::<0xB1>(low);
+    let lo = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_LT_OQ>(low, other), other, low);
+    let other = _mm512_permute_ps::<0xB1>(high);
+    let hi = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GT_OQ>(other, high), high, other);
+    finished16(Ends(_mm512_mask_blend_ps(HI16, lo, hi)), bad)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_sub16(a: Ends, b: Ends) -> Ends {
+    envelope_add16(a, negated16(b))
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_mix16(x: Ends, y: Ends, t: Ends) -> Ends {
+    let one = Ends(_mm512_set1_ps(1.0));
+    envelope_add16(
+        envelope_mul16(x, envelope_sub16(one, t)),
+        envelope_mul16(y, t),
+    )
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_cross_term16(a: Ends, b: Ends, c: Ends, d: Ends) -> Ends {
+    envelope_sub16(envelope_mul16(a, b), envelope_mul16(c, d))
+}
+
+/// `$f` over columns of envelopes, eight at a time, the last ones masked.
+macro_rules! envelope_columns {
+    ($name:ident($($a:ident),+) = $f:ident) => {
+        #[target_feature(enable = "avx512f,avx512dq")]
+        fn $name($($a: &[Envelope]),+) -> Vec<Envelope> {
+            let n = crate::lanes::common_len(&[$($a.len()),+]);
+            let mut out: Vec<Envelope> = Vec::with_capacity(n);
+            let po = out.as_mut_ptr() as *mut f64;
+            let mut i = 0;
+            // SAFETY: an Envelope is two f64 (repr(C)); every load and store lies inside the
+            // first n elements of the columns and of out (the last ones masked to them), and
+            // out's n elements are all written before its length is set.
+            unsafe {
+                while i + 8 <= n {
+                    let at = |c: &[Envelope]| {
+                        let p = c.as_ptr() as *const f64;
+                        narrow(_mm512_loadu_pd(p.add(2 * i)), _mm512_loadu_pd(p.add(2 * i + 8)))
+                    };
+                    let (r0, r1) = widen($f($(at($a)),+));
+                    _mm512_storeu_pd(po.add(2 * i), r0);
+                    _mm512_storeu_pd(po.add(2 * i + 8), r1);
+                    i += 8;
+                }
+                if i < n {
+                    let m = ((1u32 << (2 * (n - i))) - 1) as u16;
+                    let (m0, m1) = ((m & 0xFF) as __mmask8, (m >> 8) as __mmask8);
+                    let at = |c: &[Envelope]| {
+                        let p = c.as_ptr() as *const f64;
+                        narrow(
+                            _mm512_maskz_loadu_pd(m0, p.add(2 * i)),
+                            _mm512_maskz_loadu_pd(m1, p.add(2 * i + 8)),
+                        )
+                    };
+                    let (r0, r1) = widen($f($(at($a)),+));
+                    _mm512_mask_storeu_pd(po.add(2 * i), m0, r0);
+                    _mm512_mask_storeu_pd(po.add(2 * i + 8), m1, r1);
+                }
+                out.set_len(n);
+            }
+            out
+        }
+    };
 }
 
 /// The products of the corners without the indeterminate test (for a chain that tests once).
@@ -231,7 +348,6 @@ macro_rules! mix_of {
         }
     };
 }
-mix_of!(envelope_mix: envelope_add, envelope_sub, envelope_mul);
 mix_of!(interval_mix: interval_add, interval_sub, interval_mul);
 
 /// a·b − c·d: one component of a cross product.
@@ -244,7 +360,6 @@ macro_rules! cross_term_of {
         }
     };
 }
-cross_term_of!(envelope_cross_term: envelope_sub, envelope_mul);
 cross_term_of!(interval_cross_term: interval_sub, interval_mul);
 
 #[inline]
@@ -352,7 +467,7 @@ macro_rules! kernels {
     ($name:ident($($a:ident),+)
         envelope: $e:ident = $ef:ident
         interval: $i:ident = $if_:ident) => {
-        columns!($e($($a),+) = $ef on Envelope);
+        envelope_columns!($e($($a),+) = $ef);
         kernels!($name($($a),+) interval: $i = $if_; also
             if TypeId::of::<R>() == TypeId::of::<Envelope>() {
                 // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
@@ -374,19 +489,19 @@ macro_rules! kernels {
 }
 
 kernels!(add(a, b)
-    envelope: envelope_add_columns = envelope_add
+    envelope: envelope_add_columns = envelope_add16
     interval: interval_add_columns = interval_add);
 kernels!(sub(a, b)
-    envelope: envelope_sub_columns = envelope_sub
+    envelope: envelope_sub_columns = envelope_sub16
     interval: interval_sub_columns = interval_sub);
 kernels!(mul(a, b)
-    envelope: envelope_mul_columns = envelope_mul
+    envelope: envelope_mul_columns = envelope_mul16
     interval: interval_mul_columns = interval_mul);
 kernels!(mix(a, b, t)
-    envelope: envelope_mix_columns = envelope_mix
+    envelope: envelope_mix_columns = envelope_mix16
     interval: interval_mix_columns = interval_mix);
 kernels!(cross_term(a, b, c, d)
-    envelope: envelope_cross_term_columns = envelope_cross_term
+    envelope: envelope_cross_term_columns = envelope_cross_term16
     interval: interval_cross_term_columns = interval_cross_term);
 kernels!(dot2(x0, x1, y0, y1)
     interval: interval_dot2_columns = interval_dot2);

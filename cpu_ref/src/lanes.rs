@@ -409,6 +409,7 @@ mod tests {
         (env, int)
     }
 
+    #[track_caller]
     fn same<T: PartialEq + std::fmt::Debug>(what: &str, a: &[T], b: &[T]) {
         for (i, (x, y)) in a.iter().zip(b).enumerate() {
             assert!(x == y, "{what}, lane {i}: {x:?} against {y:?}");
@@ -547,6 +548,38 @@ mod tests {
                     .collect();
                 same(&w, &bits(&sum_of_squares3(&ia, &ib, &ic)), &bits(&idot));
             });
+        }
+    }
+
+    /// An envelope made with ends off the f32 grid (only `Envelope::new` can) still gets an
+    /// enclosure on every instruction set: the AVX-512 kernels round such ends outward first.
+    #[test]
+    fn envelopes_off_the_f32_grid_stay_enclosed() {
+        let a: Vec<Envelope> = (1..=37)
+            .map(|k| Envelope::new(0.1 * k as f64, 0.3 * k as f64))
+            .collect();
+        let b: Vec<Envelope> = (1..=37)
+            .map(|k| Envelope::new(-0.7 / k as f64, 0.2 / k as f64))
+            .collect();
+        for isa in available() {
+            let (s, p) = on(isa, || (add(&a, &b), mul(&a, &b)));
+            for i in 0..a.len() {
+                let (x, y) = (a[i], b[i]);
+                assert!(
+                    s[i].lo <= x.lo + y.lo && s[i].hi >= x.hi + y.hi,
+                    "{isa:?}: {:?}",
+                    s[i]
+                );
+                // x ≥ 0, so the product's ends are x.hi·y.lo and x.hi·y.hi
+                assert!(
+                    p[i].lo <= x.hi * y.lo && p[i].hi >= x.hi * y.hi,
+                    "{isa:?}: {:?}",
+                    p[i]
+                );
+                for e in [s[i].lo, s[i].hi, p[i].lo, p[i].hi] {
+                    assert_eq!(e, e as f32 as f64, "{isa:?}: {e} is off the f32 grid");
+                }
+            }
         }
     }
 

@@ -844,7 +844,13 @@ impl Envelope {
         // Subnormal results may be flushed to zero.
         let lo = select(lo > 0.0 && lo < F32_TINY, 0.0, lo);
         let hi = select(hi < 0.0 && hi > -F32_TINY, 0.0, hi);
-        Envelope { lo, hi }.unless(overflow)
+        // An end is a value, not a sign: a zero end is +0 (x + 0 is x for every other x), so that
+        // every order of choosing among equal corners gives the same bits (avx512.rs).
+        Envelope {
+            lo: lo + 0.0,
+            hi: hi + 0.0,
+        }
+        .unless(overflow)
     }
     /// Subnormal inputs may be flushed to zero too.
     #[inline(always)]
