@@ -225,6 +225,12 @@ fn negated16(b: Ends) -> Ends {
 fn envelope_mul16(a: Ends, b: Ends) -> Ends {
     let bad = nonfinite16(a) | nonfinite16(b);
     let (a, b) = (flushed16(a), flushed16(b));
+    // An f32 product that is or may be subnormal costs the CPU a microcode assist (about 100
+    // cycles a vector): where a factor is below 2⁻⁶³ the products are taken in f64 instead, where
+    // they are exact, and rounded once on the way back.
+    if small(a) | small(b) != 0 {
+        return finished16(envelope_mul_f64(a, b), bad);
+    }
     let (b_lo, b_hi) = (_mm512_moveldup_ps(b.0), _mm512_movehdup_ps(b.0));
     let nonnegative = _mm512_cmp_ps_mask::<_CMP_GE_OQ>(a.0, _mm512_setzero_ps());
     let for_lo = _mm512_mask_blend_ps(nonnegative, b_hi, b_lo);
@@ -236,6 +242,29 @@ fn envelope_mul16(a: Ends, b: Ends) -> Ends {
     let other = _mm512_permute_ps::<0xB1>(high);
     let hi = _mm512_mask_blend_ps(_mm512_cmp_ps_mask::<_CMP_GT_OQ>(other, high), high, other);
     finished16(Ends(_mm512_mask_blend_ps(HI16, lo, hi)), bad)
+}
+
+/// The lanes of magnitude in (0, 2⁻⁶³), subnormals among them.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn small(x: Ends) -> __mmask16 {
+    let magnitude = _mm512_and_si512(_mm512_castps_si512(x.0), _mm512_set1_epi32(i32::MAX));
+    let below = _mm512_set1_epi32((2f32.powi(-63).to_bits() - 1) as i32);
+    // |x| − 1 below 2⁻⁶³ − 1 as unsigned integers: 0 < |x| < 2⁻⁶³
+    _mm512_cmplt_epu32_mask(_mm512_sub_epi32(magnitude, _mm512_set1_epi32(1)), below)
+}
+
+/// `f32_product` exactly: the corners' products in f64 (exact for f32 ends), chosen there, and
+/// each end rounded outward to f32 by `narrow`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_mul_f64(a: Ends, b: Ends) -> Ends {
+    let ((a0, a1), (b0, b1)) = (widen(a), widen(b));
+    let product = |a: __m512d, b: __m512d| {
+        let (for_lo, for_hi) = corner_partners(a, b);
+        least_and_greatest(_mm512_mul_pd(a, for_lo), _mm512_mul_pd(a, for_hi))
+    };
+    narrow(product(a0, b0), product(a1, b1))
 }
 
 #[inline]
