@@ -546,3 +546,193 @@ kernels!(sum_of_squares3(x0, x1, x2)
     interval: interval_sum_of_squares3_columns = interval_sum_of_squares3);
 kernels!(sum_of_squares4(x0, x1, x2, x3)
     interval: interval_sum_of_squares4_columns = interval_sum_of_squares4);
+
+// A reassociable product (`Envelope::reassociated_product`), folded over all its factors in
+// registers, eight lanes at a time, each lane's quantities in a vector of their own: the exact
+// product's interval, the least and greatest magnitude of a partial product. The operations are
+// `chain_mul`'s, `chain_div`'s and `product_chain_end`'s, in their order, so the bits are theirs.
+
+/// Eight envelopes' lower ends and upper ends (the last ones masked to `m`: zeros beyond).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn ends8(c: &[Envelope], i: usize, m: u16) -> (__m512d, __m512d) {
+    let p = c.as_ptr() as *const f64;
+    // SAFETY: the mask keeps the loads inside the column's first n elements (the caller's n)
+    let (a, b) = unsafe {
+        (
+            _mm512_maskz_loadu_pd(m as __mmask8, p.add(2 * i)),
+            _mm512_maskz_loadu_pd((m >> 8) as __mmask8, p.add(2 * i + 8)),
+        )
+    };
+    let even = _mm512_set_epi64(14, 12, 10, 8, 6, 4, 2, 0);
+    let odd = _mm512_set_epi64(15, 13, 11, 9, 7, 5, 3, 1);
+    (
+        _mm512_permutex2var_pd(a, even, b),
+        _mm512_permutex2var_pd(a, odd, b),
+    )
+}
+
+/// `select(c, a, b)`.
+#[inline(always)]
+fn pick(c: __mmask8, a: __m512d, b: __m512d) -> __m512d {
+    // SAFETY: a blend; the callers run on AVX-512F
+    unsafe { _mm512_mask_blend_pd(c, b, a) }
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn lt(a: __m512d, b: __m512d) -> __mmask8 {
+    _mm512_cmp_pd_mask::<_CMP_LT_OQ>(a, b)
+}
+/// `pair::mn`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn least(a: __m512d, b: __m512d) -> __m512d {
+    pick(lt(a, b), a, b)
+}
+/// `pair::mx`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn greatest(a: __m512d, b: __m512d) -> __m512d {
+    pick(lt(b, a), a, b)
+}
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn magnitude(x: __m512d) -> __m512d {
+    _mm512_abs_pd(x)
+}
+
+/// One factor's flushed ends (`Envelope::ftz`) and its (near, far) magnitudes
+/// (`Envelope::magnitudes`).
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn factor(lo: __m512d, hi: __m512d) -> (__m512d, __m512d, __m512d, __m512d) {
+    let (zero, tiny) = (
+        _mm512_setzero_pd(),
+        _mm512_set1_pd(f32::MIN_POSITIVE as f64),
+    );
+    let l = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
+    let h = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
+    let holds_zero =
+        _mm512_cmp_pd_mask::<_CMP_LE_OQ>(l, zero) & _mm512_cmp_pd_mask::<_CMP_GE_OQ>(h, zero);
+    let near = pick(holds_zero, zero, least(magnitude(l), magnitude(h)));
+    let far = greatest(magnitude(lo), magnitude(hi));
+    (l, h, near, far)
+}
+
+#[target_feature(enable = "avx512f,avx512dq")]
+fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) -> Vec<Envelope> {
+    let n = crate::lanes::common_len(&factors.iter().map(|f| f.len()).collect::<Vec<_>>());
+    let mut out: Vec<Envelope> = Vec::with_capacity(n);
+    let po = out.as_mut_ptr() as *mut f64;
+    let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
+    let tiny = _mm512_set1_pd(f32::MIN_POSITIVE as f64);
+    let inf = _mm512_set1_pd(f64::INFINITY);
+    let mut i = 0;
+    while i < n {
+        let m: u16 = if n - i >= 8 {
+            0xFFFF
+        } else {
+            ((1u32 << (2 * (n - i))) - 1) as u16
+        };
+        let (mut p0, mut p1, mut smallest, mut largest) = (one, one, one, one);
+        for (f, &inv) in factors.iter().zip(inverse) {
+            let (lo, hi) = ends8(f, i, m);
+            let (l, h, near, far) = factor(lo, hi);
+            if inv {
+                // chain_div: WGSL bounds a division only for divisors in [2⁻¹²⁶, 2¹²⁶]
+                let bad = lt(near, tiny) | lt(_mm512_set1_pd(2f64.powi(126)), far);
+                let q = _mm512_div_pd(largest, least(near, one));
+                // pair::div_nearest(product, (l, h))
+                let flip = lt(h, zero);
+                let neg = |x: __m512d| _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
+                let xl = pick(flip, neg(p1), p0);
+                let xh = pick(flip, neg(p0), p1);
+                let yl = pick(flip, neg(h), l);
+                let yh = pick(flip, neg(l), h);
+                let ge = |x| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
+                let (lo_by, hi_by) = (pick(ge(xl), yh, yl), pick(ge(xh), yl, yh));
+                (p0, p1) = (_mm512_div_pd(xl, lo_by), _mm512_div_pd(xh, hi_by));
+                smallest = _mm512_div_pd(smallest, greatest(far, one));
+                largest = pick(bad, inf, q);
+            } else {
+                // chain_mul: f32_product(product, (l, h)) and the magnitudes
+                let ge = |x| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
+                let (pl, ph) = (ge(p0), ge(p1));
+                let l0 = _mm512_mul_pd(p0, pick(pl, l, h));
+                let l1 = _mm512_mul_pd(p1, pick(ph, l, h));
+                let h0 = _mm512_mul_pd(p0, pick(pl, h, l));
+                let h1 = _mm512_mul_pd(p1, pick(ph, h, l));
+                (p0, p1) = (least(l0, l1), greatest(h0, h1));
+                smallest = _mm512_mul_pd(smallest, least(near, one));
+                largest = _mm512_mul_pd(largest, greatest(far, one));
+            }
+        }
+        // product_chain_end
+        let mag = greatest(magnitude(p0), magnitude(p1));
+        let subnormal = lt(smallest, tiny);
+        let absolute = pick(
+            subnormal & lt(zero, mag),
+            _mm512_mul_pd(_mm512_set1_pd(ops * 2f64.powi(-147)), largest),
+            zero,
+        );
+        let widen = _mm512_mul_pd(_mm512_set1_pd(rho), mag);
+        let lo = _mm512_sub_pd(_mm512_sub_pd(p0, widen), absolute);
+        let hi = _mm512_add_pd(_mm512_add_pd(p1, widen), absolute);
+        let lo = pick(subnormal, least(lo, zero), lo);
+        let hi = pick(subnormal, greatest(hi, zero), hi);
+        let lo = pick(
+            _mm512_cmp_pd_mask::<_CMP_GE_OQ>(p0, zero),
+            greatest(lo, zero),
+            lo,
+        );
+        let hi = pick(
+            _mm512_cmp_pd_mask::<_CMP_LE_OQ>(p1, zero),
+            least(hi, zero),
+            hi,
+        );
+        // Envelope::round(.., Exact), unless the greatest partial product may overflow
+        let unbounded = !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(largest, _mm512_set1_pd(f32::MAX as f64));
+        let lo = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<DOWN>(lo));
+        let hi = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<UP>(hi));
+        let max = _mm512_set1_pd(f32::MAX as f64);
+        let overflow = !(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(lo, _mm512_sub_pd(zero, max))
+            & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(hi, max));
+        let lo = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
+        let hi = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
+        let (lo, hi) = (_mm512_add_pd(lo, zero), _mm512_add_pd(hi, zero));
+        let bad = overflow | unbounded;
+        let lo = pick(bad, _mm512_set1_pd(f64::NEG_INFINITY), lo);
+        let hi = pick(bad, inf, hi);
+        // back to [lo, hi] pairs
+        let first = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
+        let second = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
+        // SAFETY: the mask keeps the stores inside out's first n elements
+        unsafe {
+            _mm512_mask_storeu_pd(
+                po.add(2 * i),
+                m as __mmask8,
+                _mm512_permutex2var_pd(lo, first, hi),
+            );
+            _mm512_mask_storeu_pd(
+                po.add(2 * i + 8),
+                (m >> 8) as __mmask8,
+                _mm512_permutex2var_pd(lo, second, hi),
+            );
+        }
+        i += 8;
+    }
+    // SAFETY: every element below n was stored above
+    unsafe { out.set_len(n) };
+    out
+}
+
+/// `Envelope::reassociated_product`'s envelope, on a CPU that runs AVX-512 (the caller checks).
+pub fn envelope_product_chain(
+    factors: &[&[Envelope]],
+    inverse: &[bool],
+    rho: f64,
+    ops: f64,
+) -> Vec<Envelope> {
+    // SAFETY: the caller checked for AVX-512F and DQ
+    unsafe { product_chain(factors, inverse, rho, ops) }
+}

@@ -551,6 +551,34 @@ mod tests {
         }
     }
 
+    /// A reassociable chain's envelope (folded in registers on AVX-512) has the portable
+    /// loops' bits: chains of products and quotients of every length from two to six, over
+    /// envelopes of every sign and size.
+    #[test]
+    fn every_instruction_set_bounds_a_chain_with_the_same_bits() {
+        let n = 1027;
+        let cols: Vec<Vec<Envelope>> = (0..6).map(|k| columns(n, 0x51ED_270B + k).0).collect();
+        let flags = [false, true, false, false, true, false];
+        for len in 2..=6 {
+            let factors: Vec<&[Envelope]> = cols[..len].iter().map(|c| &c[..]).collect();
+            for inverse in [&[false; 6][..len], &flags[..len]] {
+                let portable = on(Isa::Portable, || {
+                    Envelope::reassociated_product(&factors, inverse).unwrap()
+                });
+                for isa in available() {
+                    let got = on(isa, || {
+                        Envelope::reassociated_product(&factors, inverse).unwrap()
+                    });
+                    same(
+                        &format!("{isa:?}, {inverse:?}"),
+                        &bits(&got),
+                        &bits(&portable),
+                    );
+                }
+            }
+        }
+    }
+
     /// An envelope made with ends off the f32 grid (only `Envelope::new` can) still gets an
     /// enclosure on every instruction set: the AVX-512 kernels round such ends outward first.
     #[test]

@@ -1328,15 +1328,6 @@ impl Real for Envelope {
     /// at most 2⁻¹⁴⁷ times that, where a partial product may be subnormal. No order changes the
     /// product's sign.
     fn reassociated_product(factors: &[&[Self]], inverse: &[bool]) -> Option<Vec<Self>> {
-        let n = factors[0].len();
-        let mut chain = vec![ProductChain::ONE; n];
-        for (f, &inv) in factors.iter().zip(inverse) {
-            chain = if inv {
-                chain_div(&chain, f)
-            } else {
-                chain_mul(&chain, f)
-            };
-        }
         let u = 2f64.powi(-24);
         let d = inverse.iter().filter(|&&i| i).count() as i32;
         // the first factor is no multiplication
@@ -1346,6 +1337,22 @@ impl Real for Envelope {
         let slack = (factors.len() + 2) as f64 * 2f64.powi(-52);
         let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + slack;
         let ops = (factors.len() - 1) as f64;
+        #[cfg(target_arch = "x86_64")]
+        if lanes::current() == lanes::Isa::Avx512 {
+            // the same operations, folded in registers (avx512.rs)
+            return Some(crate::avx512::envelope_product_chain(
+                factors, inverse, rho, ops,
+            ));
+        }
+        let n = factors[0].len();
+        let mut chain = vec![ProductChain::ONE; n];
+        for (f, &inv) in factors.iter().zip(inverse) {
+            chain = if inv {
+                chain_div(&chain, f)
+            } else {
+                chain_mul(&chain, f)
+            };
+        }
         Some(product_chain_end(&chain, rho, ops))
     }
     #[inline(always)]

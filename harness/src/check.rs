@@ -231,7 +231,7 @@ pub fn reference_interval(
         (Some(_), Some(_)) => sampled_interval(&reference_value(kernel, row, resources)),
         _ => {
             let x: Vec<Interval> = row.iter().map(|&v| Interval::from_f32(v)).collect();
-            (kernel.twin.interval)(&x)
+            (kernel.twin.interval)(&x).to_vec()
         }
     }
 }
@@ -256,7 +256,7 @@ pub fn reference_value(kernel: &Kernel, row: &[f32], resources: Option<&Resource
     let x: Vec<f64> = row.iter().map(|&v| v as f64).collect();
     match (kernel.sampled, resources) {
         (Some(s), Some(r)) => (s.twin)(r, &x),
-        _ => (kernel.twin.f64)(&x),
+        _ => (kernel.twin.f64)(&x).to_vec(),
     }
 }
 
@@ -381,32 +381,52 @@ pub fn cpu_side_with(
             let a = &args[s * stride..(s + m) * stride];
             let env = interpret_with::<Envelope>(program, reflected, a, m, resources)?;
             let math = interpret_with::<Interval>(program, reflected, a, m, resources)?;
+            let sampled = kernel.sampled.is_some() && resources.is_some();
+            let mut x = vec![0f64; stride];
             for i in 0..m {
                 let row = &a[i * stride..(i + 1) * stride];
                 let out = i * out_w..(i + 1) * out_w;
-                let p = reference_value(kernel, row, resources);
+                let (ref_out, value_out) = (&mut ref_out[out.clone()], &mut value_out[out.clone()]);
+                let wrong = |got: usize| {
+                    format!(
+                        "{}'s reference returned {got} values for {out_w} outputs",
+                        kernel.name
+                    )
+                };
+                if sampled {
+                    // the twin is f64 only: its interval is its value, padded
+                    let p = reference_value(kernel, row, resources);
+                    if p.len() != out_w {
+                        return Err(wrong(p.len()));
+                    }
+                    write_into(ref_out, &sampled_interval(&p));
+                    write_into(value_out, &p);
+                    continue;
+                }
+                for (x, &r) in x.iter_mut().zip(row) {
+                    *x = r as f64;
+                }
+                let p = (kernel.twin.f64)(&x);
+                if p.len() != out_w {
+                    return Err(wrong(p.len()));
+                }
+                write_into(value_out, &p);
                 // Correctness asks whether the WGSL's tight interval overlaps the reference's. The
                 // reference's f64 value lies inside the reference's interval (tests/reference.rs),
                 // so where it also lies inside the WGSL's, they overlap, and that point stands for
                 // the reference's interval; elsewhere the interval is computed.
-                let math_i = &math[out.clone()];
-                let reference = if kernel.sampled.is_some() && resources.is_some() {
-                    // the twin is f64 only: its interval is its value, padded
-                    sampled_interval(&p)
-                } else if p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi) {
-                    p.iter().map(|&p| Interval { lo: p, hi: p }).collect()
+                let math_i = &math[out];
+                if p.iter().zip(math_i).all(|(&p, m)| m.lo <= p && p <= m.hi) {
+                    for (r, &p) in ref_out.iter_mut().zip(p.iter()) {
+                        r.write(Interval { lo: p, hi: p });
+                    }
                 } else {
-                    reference_interval(kernel, row, resources)
-                };
-                if p.len() != out_w || reference.len() != out_w {
-                    return Err(format!(
-                        "{}'s reference returned {} values for {out_w} outputs",
-                        kernel.name,
-                        p.len()
-                    ));
+                    let r = reference_interval(kernel, row, resources);
+                    if r.len() != out_w {
+                        return Err(wrong(r.len()));
+                    }
+                    write_into(ref_out, &r);
                 }
-                write_into(&mut ref_out[out.clone()], &reference);
-                write_into(&mut value_out[out], &p);
             }
             write_into(env_out, &env);
             write_into(math_out, &math);
@@ -517,9 +537,9 @@ pub fn approximation_cost(kernel: &Kernel, exact: &Kernel, cases: &[Phys]) -> Ap
             let a: Vec<f64> = a.iter().map(|&x| x as f64).collect();
             let x = (kernel.twin.f64)(&a);
             let y = (exact.twin.f64)(&a);
-            x.into_iter()
-                .zip(y)
-                .map(|(x, y)| {
+            x.iter()
+                .zip(y.iter())
+                .map(|(&x, &y)| {
                     if y == 0.0 {
                         (x - y).abs()
                     } else {

@@ -15,23 +15,49 @@ use cpu_ref::{Envelope, Interval, Real, Vec3};
 /// are flattened in signature order (a vec3 as three components).
 #[derive(Clone, Copy)]
 pub struct Twin {
-    pub f64: fn(&[f64]) -> Vec<f64>,
-    pub interval: fn(&[Interval]) -> Vec<Interval>,
-    pub envelope: fn(&[Envelope]) -> Vec<Envelope>,
+    pub f64: fn(&[f64]) -> Components<f64>,
+    pub interval: fn(&[Interval]) -> Components<Interval>,
+    pub envelope: fn(&[Envelope]) -> Components<Envelope>,
+}
+
+/// A result's components: one for a scalar, three for a vector. Held in place, not on the heap:
+/// the checks evaluate a twin once for every case.
+#[derive(Clone, Copy, Debug)]
+pub struct Components<R> {
+    c: [R; 3],
+    n: usize,
+}
+
+impl<R> std::ops::Deref for Components<R> {
+    type Target = [R];
+    fn deref(&self) -> &[R] {
+        &self.c[..self.n]
+    }
+}
+
+impl<'a, R> IntoIterator for &'a Components<R> {
+    type Item = &'a R;
+    type IntoIter = std::slice::Iter<'a, R>;
+    fn into_iter(self) -> Self::IntoIter {
+        self.iter()
+    }
 }
 
 /// A result flattened to components.
 pub trait Flat<R> {
-    fn flat(self) -> Vec<R>;
+    fn flat(self) -> Components<R>;
 }
 impl<R: Real> Flat<R> for R {
-    fn flat(self) -> Vec<R> {
-        vec![self]
+    fn flat(self) -> Components<R> {
+        Components { c: [self; 3], n: 1 }
     }
 }
 impl<R: Real> Flat<R> for Vec3<R> {
-    fn flat(self) -> Vec<R> {
-        self.to_array().to_vec()
+    fn flat(self) -> Components<R> {
+        Components {
+            c: self.to_array(),
+            n: 3,
+        }
     }
 }
 
@@ -43,7 +69,7 @@ pub fn v3<R: Real>(a: &[R], i: usize) -> Vec3<R> {
 macro_rules! twin {
     (|$a:ident| $e:expr) => {{
         #[allow(unused_variables)]
-        fn t<R: cpu_ref::Real>($a: &[R]) -> Vec<R> {
+        fn t<R: cpu_ref::Real>($a: &[R]) -> $crate::kernel::Components<R> {
             $crate::kernel::Flat::<R>::flat($e)
         }
         $crate::kernel::Twin {
