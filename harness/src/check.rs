@@ -166,7 +166,7 @@ pub fn arguments(kernel: &Kernel, cases: &[Phys]) -> Arguments {
                 };
                 if (kernel.defined.contains)(p, &g) {
                     a.kept.push(c * CPU_CHUNK + i);
-                    a.args.extend((kernel.args)(&g));
+                    a.args.extend_from_slice(&(kernel.args)(&g));
                     a.in_domain.push((kernel.domain.contains)(p, &g));
                     a.white.push((kernel.white)(&g));
                 }
@@ -304,12 +304,9 @@ pub fn interpret_with<R: Real>(
             _ => {}
         }
         let w = t.width();
+        let rows = args[..n * stride].chunks_exact(stride);
         let cols: Vec<Vec<R>> = (0..w)
-            .map(|c| {
-                (0..n)
-                    .map(|i| R::from_f32(args[i * stride + k + c]))
-                    .collect()
-            })
+            .map(|c| rows.clone().map(|row| R::from_f32(row[k + c])).collect())
             .collect();
         vals.push(Val::F(cols));
         k += w;
@@ -329,8 +326,8 @@ pub fn interpret_with<R: Real>(
     let w = cols.len();
     let mut row = vec![R::zero(); n * w];
     for (c, col) in cols.iter().enumerate() {
-        for i in 0..n {
-            row[i * w + c] = col[i];
+        for (r, &v) in row.chunks_exact_mut(w).zip(&col[..n]) {
+            r[c] = v;
         }
     }
     Ok(row)

@@ -146,7 +146,7 @@ pub struct Kernel {
     pub files: &'static [&'static str],
     pub params: &'static [(&'static str, Ty)],
     pub result: Ty,
-    pub args: fn(&Geometry) -> Vec<f32>,
+    pub args: fn(&Geometry) -> Args,
     pub twin: Twin,
     /// Scene white for this case: the luminance an exposure maps to 1.0. Envelopes narrower than
     /// f16's subnormal spacing at that exposure count as exact (verdict::relative_width).
@@ -184,7 +184,7 @@ impl Kernel {
         files: &[],
         params: &[],
         result: Ty::F32,
-        args: |_| vec![],
+        args: |_| cat(&[]),
         twin: twin!(|a| Fd_Lambert::<R>()),
         white: UNIT_WHITE,
         defined: EVERYWHERE,
@@ -270,8 +270,40 @@ impl Kernel {
 const F: Ty = Ty::F32;
 const V: Ty = Ty::Vec3;
 
-fn cat(parts: &[&[f32]]) -> Vec<f32> {
-    parts.concat()
+/// Most f32 arguments a kernel takes (ibl_diffuse_radiance: n, v, r and nine SH colours are 34).
+pub const MAX_ARGS: usize = 40;
+
+/// One case's f32 arguments in signature order, held in place: the checks build them for every
+/// case.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Args {
+    v: [f32; MAX_ARGS],
+    n: usize,
+}
+
+impl std::ops::Deref for Args {
+    type Target = [f32];
+    fn deref(&self) -> &[f32] {
+        &self.v[..self.n]
+    }
+}
+
+/// The parts one after the other.
+fn cat(parts: &[&[f32]]) -> Args {
+    let mut a = Args {
+        v: [0.0; MAX_ARGS],
+        n: 0,
+    };
+    for p in parts {
+        let end = a.n + p.len();
+        assert!(
+            end <= MAX_ARGS,
+            "a kernel takes more than MAX_ARGS arguments"
+        );
+        a.v[a.n..end].copy_from_slice(p);
+        a.n = end;
+    }
+    a
 }
 
 mod brdf;

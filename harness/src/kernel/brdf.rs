@@ -19,7 +19,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("NoH", F), ("a", F)],
             result: F,
-            args: |g| vec![g.NoH, g.a],
+            args: |g| cat(&[&[g.NoH, g.a]]),
             twin: twin!(|a| D_GGX(a[0], a[1])),
             domain: Domain {
                 contains: |p, _| p.perceptual_roughness >= D_GGX_PLAIN_FLOOR,
@@ -42,7 +42,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("NoV", F), ("NoL", F), ("a", F)],
             result: F,
-            args: |g| vec![g.NoV_guarded, g.NoL, g.a],
+            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.a]]),
             twin: twin!(|a| V_SmithGGXCorrelated(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
             ..Kernel::UNLIT
@@ -52,7 +52,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("NoV", F), ("NoL", F), ("a", F)],
             result: F,
-            args: |g| vec![g.NoV_guarded, g.NoL, g.a],
+            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.a]]),
             twin: twin!(|a| V_SmithGGXCorrelatedFast(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
             approximates: Some("V_SmithGGXCorrelated"),
@@ -85,7 +85,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[],
             result: F,
-            args: |_| vec![],
+            args: |_| cat(&[]),
             twin: twin!(|a| Fd_Lambert::<R>()),
             ..Kernel::UNLIT
         },
@@ -99,7 +99,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 ("perceptual_roughness", F),
             ],
             result: F,
-            args: |g| vec![g.NoV_guarded, g.NoL, g.LoH, g.r],
+            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.LoH, g.r]]),
             twin: twin!(|a| Fd_Burley(a[0], a[1], a[2], a[3])),
             ..Kernel::UNLIT
         },
@@ -108,7 +108,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("reflectance", F)],
             result: F,
-            args: |g| vec![g.reflectance],
+            args: |g| cat(&[&[g.reflectance]]),
             twin: twin!(|a| f0_from_reflectance(a[0])),
             ..Kernel::UNLIT
         },
@@ -117,7 +117,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("ior", F)],
             result: F,
-            args: |g| vec![g.ior],
+            args: |g| cat(&[&[g.ior]]),
             twin: twin!(|a| f0_from_ior(a[0])),
             domain: Domain {
                 contains: |p, _| p.ior > 1.0,
@@ -130,7 +130,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("f0", V)],
             result: F,
-            args: |g| g.f0.to_vec(),
+            args: |g| cat(&[&g.f0]),
             twin: twin!(|a| f90_micro_occlusion(v3(a, 0))),
             ..Kernel::UNLIT
         },

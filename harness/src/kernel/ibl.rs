@@ -129,7 +129,7 @@ fn swept_frame(g: &Geometry) -> ([f32; 3], [f32; 3]) {
     (n.map(|x| x as f32), v)
 }
 
-fn split_sum_args(g: &Geometry) -> Vec<f32> {
+fn split_sum_args(g: &Geometry) -> super::Args {
     let (n, v) = swept_frame(g);
     cat(&[&n, &v, &g.f0, &[g.f90, g.r]])
 }
@@ -195,7 +195,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             params: &[("perceptual_roughness", F), ("level_count", F)],
             result: F,
             // Chains of 1 to 8 levels (a 128-px cube's full chain), varied with the case.
-            args: |g| vec![g.r, 1.0 + ((g.v[0].to_bits() >> 9) % 8) as f32],
+            args: |g| cat(&[&[g.r, 1.0 + ((g.v[0].to_bits() >> 9) % 8) as f32]]),
             twin: twin!(|a| prefiltered_lod(a[0], a[1])),
             ..Kernel::UNLIT
         },
@@ -281,7 +281,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             ],
             result: V,
             args: |g| {
-                vec![
+                cat(&[&[
                     pick(g, 6),
                     pick(
                         &Geometry {
@@ -291,7 +291,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                         },
                         9,
                     ),
-                ]
+                ]])
             },
             // Its loop runs over every texel of a face: checked at 4 px (the same code at any
             // width; `bake::check_sh9` checks the bake at its own).
@@ -310,7 +310,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             files: IBL_BAKE,
             params: &[("NoV", F), ("perceptual_roughness", F), ("sample_count", F)],
             result: V,
-            args: |g| vec![g.NoV, g.r, DFG_CHECK_SAMPLES],
+            args: |g| cat(&[&[g.NoV, g.r, DFG_CHECK_SAMPLES]]),
             twin: twin!(|a| dfg_integrals(a[0], a[1], a[2])),
             defined: VIEW_ABOVE,
             domain: DFG_STABLE,
@@ -331,7 +331,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             ],
             result: V,
             // ⟨n·v⟩ from −0.1 to 1.1 and r to 1.1: the clamps at both edges are reached.
-            args: |g| vec![1.2 * g.NoV - 0.1, 1.1 * g.r],
+            args: |g| cat(&[&[1.2 * g.NoV - 0.1, 1.1 * g.r]]),
             sampled: Some(split_sum_textures(|r, a| {
                 dfg_lookup(r.planes[0], a[0], a[1]).to_vec()
             })),
@@ -384,7 +384,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             result: V,
             // Directions over the whole sphere (the case's light direction, mirrored below the
             // horizon for half the cases), so that every face and seam is drawn.
-            args: |g| swept_frame(g).0.to_vec(),
+            args: |g| cat(&[&swept_frame(g).0]),
             sampled: Some(Sampled {
                 environment: COURTYARD_16.0,
                 face_width: COURTYARD_16.1,

@@ -59,7 +59,7 @@ const PUNCTUAL_LIGHTS_WHITE: fn(&Geometry) -> f64 = |g| {
 pub(super) const AREA_WHITE: fn(&Geometry) -> f64 = |g| (g.intensity as f64).max(1.0);
 
 /// The material arguments every light kernel takes after its geometry.
-fn material(g: &Geometry) -> Vec<f32> {
+fn material(g: &Geometry) -> super::Args {
     cat(&[&g.base_color, &[g.metallic, g.r, g.reflectance]])
 }
 
@@ -105,7 +105,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: PUNCTUAL,
             params: &[("luminous_power", F)],
             result: F,
-            args: |g| vec![g.intensity],
+            args: |g| cat(&[&[g.intensity]]),
             twin: twin!(|a| point_light_intensity(a[0])),
             ..Kernel::DEFAULTS
         },
@@ -114,7 +114,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: PUNCTUAL,
             params: &[("luminous_power", F)],
             result: F,
-            args: |g| vec![g.intensity],
+            args: |g| cat(&[&[g.intensity]]),
             twin: twin!(|a| spot_light_intensity(a[0])),
             ..Kernel::DEFAULTS
         },
@@ -123,7 +123,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: PUNCTUAL,
             params: &[("sqr_distance", F), ("inv_sqr_att_radius", F)],
             result: F,
-            args: |g| vec![sqr_len(g.to_light), g.inv_sqr_att_radius],
+            args: |g| cat(&[&[sqr_len(g.to_light), g.inv_sqr_att_radius]]),
             twin: twin!(|a| smooth_distance_att(a[0], a[1])),
             domain: WINDOW_STABLE,
             ..Kernel::DEFAULTS
@@ -355,7 +355,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: AREA,
             params: &[("luminous_power", F), ("radius", F)],
             result: F,
-            args: |g| vec![g.intensity, g.light_radius],
+            args: |g| cat(&[&[g.intensity, g.light_radius]]),
             twin: twin!(|a| sphere_light_luminance(a[0], a[1])),
             defined: HAS_SIZE,
             ..Kernel::DEFAULTS
@@ -365,7 +365,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: AREA,
             params: &[("luminous_power", F), ("radius", F)],
             result: F,
-            args: |g| vec![g.intensity, g.light_radius],
+            args: |g| cat(&[&[g.intensity, g.light_radius]]),
             twin: twin!(|a| disk_light_luminance(a[0], a[1])),
             defined: HAS_SIZE,
             ..Kernel::DEFAULTS
@@ -375,7 +375,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: AREA,
             params: &[("luminous_power", F), ("width", F), ("height", F)],
             result: F,
-            args: |g| vec![g.intensity, 2.0 * g.half_width, 2.0 * g.half_height],
+            args: |g| cat(&[&[g.intensity, 2.0 * g.half_width, 2.0 * g.half_height]]),
             twin: twin!(|a| rectangle_light_luminance(a[0], a[1], a[2])),
             defined: HAS_AREA,
             ..Kernel::DEFAULTS
@@ -385,7 +385,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             files: AREA,
             params: &[("luminous_power", F), ("radius", F), ("length", F)],
             result: F,
-            args: |g| vec![g.intensity, g.light_radius, tube_length(g)],
+            args: |g| cat(&[&[g.intensity, g.light_radius, tube_length(g)]]),
             twin: twin!(|a| tube_light_luminance(a[0], a[1], a[2])),
             defined: HAS_SIZE,
             ..Kernel::DEFAULTS
@@ -423,7 +423,7 @@ pub fn light_kernels() -> Vec<Kernel> {
             args: |g| {
                 let d2 = sqr_len(g.to_light);
                 let r2 = g.light_radius * g.light_radius;
-                vec![norm3(g.to_light)[2], (r2 / d2).min(0.9999)]
+                cat(&[&[norm3(g.to_light)[2], (r2 / d2).min(0.9999)]])
             },
             twin: twin!(|a| illuminance_sphere_or_disk(a[0], a[1])),
             defined: OUTSIDE_LIGHT,
@@ -747,7 +747,7 @@ const SPHERE_SPECULAR_PARAMS: &[(&str, Ty)] = &[
     ("perceptual_roughness", F),
 ];
 
-fn sphere_specular_args(g: &Geometry) -> Vec<f32> {
+fn sphere_specular_args(g: &Geometry) -> super::Args {
     cat(&[
         &g.n,
         &g.v,
@@ -781,7 +781,7 @@ const RECTANGLE_PARAMS: &[(&str, Ty)] = &[
     ("luminance", F),
 ];
 
-pub(super) fn rectangle_args(g: &Geometry) -> Vec<f32> {
+pub(super) fn rectangle_args(g: &Geometry) -> super::Args {
     cat(&[
         &g.n,
         &g.to_light,

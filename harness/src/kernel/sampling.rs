@@ -100,7 +100,7 @@ fn estimate_stable(e: f64, luminance: f64, strata: f32, b: Budget) -> bool {
 }
 
 /// The estimate by the f64 twin on the kernel's own arguments.
-fn estimate(twin: Twin, args: fn(&Geometry) -> Vec<f32>, g: &Geometry) -> f64 {
+fn estimate(twin: Twin, args: fn(&Geometry) -> super::Args, g: &Geometry) -> f64 {
     let a: Vec<f64> = args(g).iter().map(|&x| x as f64).collect();
     (twin.f64)(&a)[0]
 }
@@ -142,11 +142,11 @@ const SPHERE_MC_STABLE: Domain = Domain {
     describe: "the point off the sphere's surface (inside: E = πL), the grid's points clear of the unit disk's rim and the axis clear of the basis's switch at w.z = 0, and the f32 error of the cosines (times the light's solid angle) and of the cap's weight 1/cos (which grows as the point nears the sphere) within 2⁻¹¹ of E: not for a cap mostly below the horizon",
 };
 
-fn sphere_args(g: &Geometry) -> Vec<f32> {
+fn sphere_args(g: &Geometry) -> super::Args {
     cat(&[&g.n, &g.to_light, &[g.light_radius, g.intensity], &grid(g)])
 }
 
-fn disk_args(g: &Geometry) -> Vec<f32> {
+fn disk_args(g: &Geometry) -> super::Args {
     cat(&[
         &g.n,
         &g.to_light,
@@ -156,11 +156,11 @@ fn disk_args(g: &Geometry) -> Vec<f32> {
     ])
 }
 
-fn rectangle_mc_args(g: &Geometry) -> Vec<f32> {
+fn rectangle_mc_args(g: &Geometry) -> super::Args {
     cat(&[&rectangle_args(g), &grid(g)])
 }
 
-fn tube_args(g: &Geometry) -> Vec<f32> {
+fn tube_args(g: &Geometry) -> super::Args {
     cat(&[
         &g.n,
         &g.tube_p0,
