@@ -23,6 +23,9 @@ use naga::{
     BinaryOperator as Bo, Block, Expression as E, Function, Handle, Literal, MathFunction as Mf,
     Module, ScalarKind, Statement as S, TypeInner, UnaryOperator as Uo,
 };
+use std::any::Any;
+use std::cell::RefCell;
+use std::collections::HashMap;
 use std::rc::Rc;
 
 /// A construct the interpreter does not evaluate, with where it is.
@@ -129,6 +132,14 @@ impl<R: Real> Val<R> {
     /// Copy lanes where `mask` holds from `src` into self.
     fn blend(&mut self, src: &Val<R>, mask: &[bool]) {
         fn go<T: Copy>(d: &mut [Vec<T>], s: &[Vec<T>], m: &[bool]) {
+            // every lane (the usual case: no branch has split them) is a copy
+            if all(m) {
+                for (dc, sc) in d.iter_mut().zip(s) {
+                    let l = dc.len().min(sc.len());
+                    dc[..l].copy_from_slice(&sc[..l]);
+                }
+                return;
+            }
             for (dc, sc) in d.iter_mut().zip(s) {
                 for ((dv, sv), &k) in dc.iter_mut().zip(sc).zip(m) {
                     if k {
@@ -173,6 +184,9 @@ impl<R: Real> Val<R> {
         }
     }
     fn set_nan(&mut self, mask: &[bool]) {
+        if !any(mask) {
+            return;
+        }
         if let Val::F(d) = self {
             for c in d.iter_mut() {
                 for (v, &k) in c.iter_mut().zip(mask) {
@@ -183,6 +197,15 @@ impl<R: Real> Val<R> {
             }
         }
     }
+}
+
+/// Whether any lane is set: a reduction without an early exit, which vectorizes.
+fn any(m: &[bool]) -> bool {
+    m.iter().fold(false, |a, &k| a | k)
+}
+
+fn all(m: &[bool]) -> bool {
+    m.iter().fold(true, |a, &k| a & k)
 }
 
 /// A constant of the module: scalar components, evaluated once.
@@ -196,6 +219,9 @@ enum ConstVal {
 /// The interpreter over one validated module.
 pub struct Interp<'m> {
     pub module: &'m Module,
+    /// The columns of literals and constants, filled once per function, expression and lane
+    /// count: a function called again (for each call site, each loop pass) would fill them again.
+    constants: RefCell<HashMap<(usize, usize, usize), Rc<dyn Any>>>,
 }
 
 struct Frame<'r, R> {
@@ -221,7 +247,10 @@ const MAX_LOOP_ITERATIONS: usize = 1 << 20;
 
 impl<'m> Interp<'m> {
     pub fn new(module: &'m Module) -> Self {
-        Interp { module }
+        Interp {
+            module,
+            constants: RefCell::new(HashMap::new()),
+        }
     }
 
     /// Call `func` on `n` lanes. Each argument is a value with one column per component. The result
@@ -325,10 +354,9 @@ impl<'m> Interp<'m> {
     // ------------------------------------------------------------ statements
 
     fn live<R>(fr: &Frame<R>, mask: &[bool]) -> Vec<bool> {
-        mask.iter()
-            .enumerate()
-            .map(|(i, &m)| m && !fr.returned[i] && !fr.brk[i] && !fr.cont[i])
-            .collect()
+        let n = mask.len();
+        let (r, b, c) = (&fr.returned[..n], &fr.brk[..n], &fr.cont[..n]);
+        (0..n).map(|i| mask[i] & !(r[i] | b[i] | c[i])).collect()
     }
 
     fn exec_block<R: Real>(
@@ -636,12 +664,25 @@ impl<'m> Interp<'m> {
         n: usize,
     ) -> Res<Rc<Val<R>>> {
         let span = Self::span_of(f, h);
-        let v: Val<R> = match &f.expressions[h] {
-            E::Literal(l) => const_to_val(literal(l, span)?, n),
-            E::Constant(c) => {
-                let init = self.module.constants[*c].init;
-                const_to_val(self.eval_const(init, span)?, n)
+        if let E::Literal(_) | E::Constant(_) = &f.expressions[h] {
+            let key = (f as *const Function as usize, h.index(), n);
+            if let Some(v) = self.constants.borrow().get(&key) {
+                if let Ok(v) = v.clone().downcast::<Val<R>>() {
+                    return Ok(v);
+                }
             }
+            let v = Rc::new(match &f.expressions[h] {
+                E::Literal(l) => const_to_val(literal(l, span)?, n),
+                E::Constant(c) => {
+                    let init = self.module.constants[*c].init;
+                    const_to_val(self.eval_const(init, span)?, n)
+                }
+                _ => unreachable!(),
+            });
+            self.constants.borrow_mut().insert(key, v.clone());
+            return Ok(v);
+        }
+        let v: Val<R> = match &f.expressions[h] {
             E::ZeroValue(ty) => self.zero_of(*ty, n, span)?,
             E::FunctionArgument(i) => return Ok(fr.args[*i as usize].clone()),
             E::LocalVariable(l) => Val::Ptr(l.index(), None),

@@ -208,12 +208,14 @@ impl KernelStats {
             None => true,
             Some(w) => v.worse_than(&w.verdict),
         };
-        let same = self
-            .failures
-            .iter()
-            .filter(|f| f.verdict.severity() == v.severity())
-            .count();
-        let keep_failure = !v.pass() && same < KEEP_FAILURES;
+        // (counted only for a failure: the kept ones are few, the cases many)
+        let keep_failure = !v.pass()
+            && self
+                .failures
+                .iter()
+                .filter(|f| f.verdict.severity() == v.severity())
+                .count()
+                < KEEP_FAILURES;
         if worse || keep_failure {
             let r = rec();
             if keep_failure {
