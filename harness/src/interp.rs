@@ -221,8 +221,11 @@ pub struct Interp<'m> {
     pub module: &'m Module,
     /// The columns of literals and constants, filled once per function, expression and lane
     /// count: a function called again (for each call site, each loop pass) would fill them again.
-    constants: RefCell<HashMap<(usize, usize, usize), Rc<dyn Any>>>,
+    constants: RefCell<HashMap<ConstantKey, Rc<dyn Any>>>,
 }
+
+/// A literal or constant's column: its function (by address), its expression, the lane count.
+type ConstantKey = (usize, usize, usize);
 
 struct Frame<'r, R> {
     /// The textures and samplers bound for this call (`Interp::call_with`).
