@@ -533,19 +533,47 @@ kernels!(cross_term(a, b, c, d)
     envelope: envelope_cross_term_columns = envelope_cross_term16
     interval: interval_cross_term_columns = interval_cross_term);
 kernels!(dot2(x0, x1, y0, y1)
-    interval: interval_dot2_columns = interval_dot2);
+interval: interval_dot2_columns = interval_dot2; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1)]) }));
+});
 kernels!(dot3(x0, x1, x2, y0, y1, y2)
-    interval: interval_dot3_columns = interval_dot3);
+interval: interval_dot3_columns = interval_dot3; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1), cast::<R, Envelope>(y2)]) }));
+});
 kernels!(dot4(x0, x1, x2, x3, y0, y1, y2, y3)
-    interval: interval_dot4_columns = interval_dot4);
+interval: interval_dot4_columns = interval_dot4; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2), cast::<R, Envelope>(x3)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1), cast::<R, Envelope>(y2), cast::<R, Envelope>(y3)]) }));
+});
 kernels!(sum_of_squares1(x0)
-    interval: interval_sum_of_squares1_columns = interval_sum_of_squares1);
+interval: interval_sum_of_squares1_columns = interval_sum_of_squares1; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0)]) }));
+});
 kernels!(sum_of_squares2(x0, x1)
-    interval: interval_sum_of_squares2_columns = interval_sum_of_squares2);
+interval: interval_sum_of_squares2_columns = interval_sum_of_squares2; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1)]) }));
+});
 kernels!(sum_of_squares3(x0, x1, x2)
-    interval: interval_sum_of_squares3_columns = interval_sum_of_squares3);
+interval: interval_sum_of_squares3_columns = interval_sum_of_squares3; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2)]) }));
+});
 kernels!(sum_of_squares4(x0, x1, x2, x3)
-    interval: interval_sum_of_squares4_columns = interval_sum_of_squares4);
+interval: interval_sum_of_squares4_columns = interval_sum_of_squares4; also
+if TypeId::of::<R>() == TypeId::of::<Envelope>() {
+    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2), cast::<R, Envelope>(x3)]) }));
+});
 
 // A reassociable product (`Envelope::reassociated_product`), folded over all its factors in
 // registers, eight lanes at a time, each lane's quantities in a vector of their own: the exact
@@ -619,6 +647,130 @@ fn factor(lo: __m512d, hi: __m512d) -> (__m512d, __m512d, __m512d, __m512d) {
     (l, h, near, far)
 }
 
+/// `Envelope::round(.., Acc::Exact)` on eight lanes' ends, and indeterminate where `bad`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn rounded_exact(lo: __m512d, hi: __m512d, bad: __mmask8) -> (__m512d, __m512d) {
+    let (zero, tiny) = (
+        _mm512_setzero_pd(),
+        _mm512_set1_pd(f32::MIN_POSITIVE as f64),
+    );
+    let lo = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<DOWN>(lo));
+    let hi = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<UP>(hi));
+    let max = _mm512_set1_pd(f32::MAX as f64);
+    let overflow = !(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(lo, _mm512_sub_pd(zero, max))
+        & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(hi, max));
+    let lo = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
+    let hi = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
+    let (lo, hi) = (_mm512_add_pd(lo, zero), _mm512_add_pd(hi, zero));
+    let bad = overflow | bad;
+    (
+        pick(bad, _mm512_set1_pd(f64::NEG_INFINITY), lo),
+        pick(bad, _mm512_set1_pd(f64::INFINITY), hi),
+    )
+}
+
+/// Eight lanes' ends back as `[lo, hi]` pairs at envelope i of `po`, masked to `m` (`ends8`).
+///
+/// # Safety
+/// `po` points to at least i + 8 envelopes, or to as many as `m` covers.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+unsafe fn store8(po: *mut f64, i: usize, m: u16, lo: __m512d, hi: __m512d) {
+    let first = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
+    let second = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
+    // SAFETY: the caller's
+    unsafe {
+        _mm512_mask_storeu_pd(
+            po.add(2 * i),
+            m as __mmask8,
+            _mm512_permutex2var_pd(lo, first, hi),
+        );
+        _mm512_mask_storeu_pd(
+            po.add(2 * i + 8),
+            (m >> 8) as __mmask8,
+            _mm512_permutex2var_pd(lo, second, hi),
+        );
+    }
+}
+
+/// The lanes of i..n that a block of eight covers, as a mask of their f64 ends.
+fn block_mask(n: usize, i: usize) -> u16 {
+    if n - i >= 8 {
+        0xFFFF
+    } else {
+        ((1u32 << (2 * (n - i))) - 1) as u16
+    }
+}
+
+/// `Envelope::dot`: the exact products' sum, widened by (n + 1) ULPs of Σ|x·y| and rounded
+/// once; exactly 0 where every product is; `sum_of_squares` keeps its lower end at 0 or more.
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_dot(x: &[&[Envelope]], y: &[&[Envelope]], squares: bool) -> Vec<Envelope> {
+    let n = crate::lanes::common_len(&x.iter().chain(y).map(|c| c.len()).collect::<Vec<_>>());
+    let mut out: Vec<Envelope> = Vec::with_capacity(n);
+    let po = out.as_mut_ptr() as *mut f64;
+    let zero = _mm512_setzero_pd();
+    let ge = |v: __m512d| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(v, zero);
+    let mut i = 0;
+    while i < n {
+        let m = block_mask(n, i);
+        let (mut s0, mut s1, mut mag) = (zero, zero, zero);
+        let mut bad: __mmask8 = 0;
+        for (a, b) in x.iter().zip(y) {
+            let ((al, ah), (bl, bh)) = (ends8(a, i, m), ends8(b, i, m));
+            bad |=
+                _mm512_fpclass_pd_mask::<NONFINITE>(al) | _mm512_fpclass_pd_mask::<NONFINITE>(ah);
+            bad |=
+                _mm512_fpclass_pd_mask::<NONFINITE>(bl) | _mm512_fpclass_pd_mask::<NONFINITE>(bh);
+            let (l, h, _, _) = factor(bl, bh);
+            let (al, ah, _, _) = factor(al, ah);
+            // f32_product((al, ah), (l, h))
+            let (pl, ph) = (ge(al), ge(ah));
+            let l0 = _mm512_mul_pd(al, pick(pl, l, h));
+            let l1 = _mm512_mul_pd(ah, pick(ph, l, h));
+            let h0 = _mm512_mul_pd(al, pick(pl, h, l));
+            let h1 = _mm512_mul_pd(ah, pick(ph, h, l));
+            let (p0, p1) = (least(l0, l1), greatest(h0, h1));
+            mag = _mm512_add_pd(mag, greatest(magnitude(p0), magnitude(p1)));
+            (s0, s1) = (_mm512_add_pd(s0, p0), _mm512_add_pd(s1, p1));
+        }
+        // ulp_f32(mag): 2^(e − 23), e held at ≥ −126; ∞ for an infinite or NaN mag
+        let bits = _mm512_castpd_si512(mag);
+        let biased = _mm512_and_si512(_mm512_srli_epi64::<52>(bits), _mm512_set1_epi64(0x7ff));
+        let e = _mm512_max_epi64(biased, _mm512_set1_epi64(1023 - 126));
+        let ulp = _mm512_castsi512_pd(_mm512_slli_epi64::<52>(_mm512_sub_epi64(
+            e,
+            _mm512_set1_epi64(23),
+        )));
+        let special = _mm512_cmpeq_epi64_mask(biased, _mm512_set1_epi64(0x7ff));
+        let ulp = pick(special, _mm512_set1_pd(f64::INFINITY), ulp);
+        let w = _mm512_mul_pd(_mm512_set1_pd(x.len() as f64 + 1.0), ulp);
+        let (lo, hi) = rounded_exact(_mm512_sub_pd(s0, w), _mm512_add_pd(s1, w), 0);
+        let exact_zero = _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(mag, zero);
+        let (lo, hi) = (pick(exact_zero, zero, lo), pick(exact_zero, zero, hi));
+        let (n_inf, inf) = (
+            _mm512_set1_pd(f64::NEG_INFINITY),
+            _mm512_set1_pd(f64::INFINITY),
+        );
+        let (mut lo, mut hi) = (pick(bad, n_inf, lo), pick(bad, inf, hi));
+        if squares {
+            // Envelope::sum_of_squares: mx(lo, 0), then indeterminate where the dot was
+            let d_bad = !(_mm512_cmp_pd_mask::<_CMP_ORD_Q>(lo, hi)
+                & !_mm512_fpclass_pd_mask::<NONFINITE>(lo)
+                & !_mm512_fpclass_pd_mask::<NONFINITE>(hi));
+            lo = pick(d_bad, n_inf, greatest(lo, zero));
+            hi = pick(d_bad, inf, hi);
+        }
+        // SAFETY: po holds n elements, and the mask is i's lanes below n
+        unsafe { store8(po, i, m, lo, hi) };
+        i += 8;
+    }
+    // SAFETY: every element below n was stored above
+    unsafe { out.set_len(n) };
+    out
+}
+
 #[target_feature(enable = "avx512f,avx512dq")]
 fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) -> Vec<Envelope> {
     let n = crate::lanes::common_len(&factors.iter().map(|f| f.len()).collect::<Vec<_>>());
@@ -629,11 +781,7 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
     let inf = _mm512_set1_pd(f64::INFINITY);
     let mut i = 0;
     while i < n {
-        let m: u16 = if n - i >= 8 {
-            0xFFFF
-        } else {
-            ((1u32 << (2 * (n - i))) - 1) as u16
-        };
+        let m = block_mask(n, i);
         let (mut p0, mut p1, mut smallest, mut largest) = (one, one, one, one);
         for (f, &inv) in factors.iter().zip(inverse) {
             let (lo, hi) = ends8(f, i, m);
@@ -692,33 +840,9 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
         );
         // Envelope::round(.., Exact), unless the greatest partial product may overflow
         let unbounded = !_mm512_cmp_pd_mask::<_CMP_LE_OQ>(largest, _mm512_set1_pd(f32::MAX as f64));
-        let lo = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<DOWN>(lo));
-        let hi = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<UP>(hi));
-        let max = _mm512_set1_pd(f32::MAX as f64);
-        let overflow = !(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(lo, _mm512_sub_pd(zero, max))
-            & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(hi, max));
-        let lo = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
-        let hi = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
-        let (lo, hi) = (_mm512_add_pd(lo, zero), _mm512_add_pd(hi, zero));
-        let bad = overflow | unbounded;
-        let lo = pick(bad, _mm512_set1_pd(f64::NEG_INFINITY), lo);
-        let hi = pick(bad, inf, hi);
-        // back to [lo, hi] pairs
-        let first = _mm512_set_epi64(11, 3, 10, 2, 9, 1, 8, 0);
-        let second = _mm512_set_epi64(15, 7, 14, 6, 13, 5, 12, 4);
-        // SAFETY: the mask keeps the stores inside out's first n elements
-        unsafe {
-            _mm512_mask_storeu_pd(
-                po.add(2 * i),
-                m as __mmask8,
-                _mm512_permutex2var_pd(lo, first, hi),
-            );
-            _mm512_mask_storeu_pd(
-                po.add(2 * i + 8),
-                (m >> 8) as __mmask8,
-                _mm512_permutex2var_pd(lo, second, hi),
-            );
-        }
+        let (lo, hi) = rounded_exact(lo, hi, unbounded);
+        // SAFETY: po holds n elements, and the mask is i's lanes below n
+        unsafe { store8(po, i, m, lo, hi) };
         i += 8;
     }
     // SAFETY: every element below n was stored above
@@ -735,4 +859,16 @@ pub fn envelope_product_chain(
 ) -> Vec<Envelope> {
     // SAFETY: the caller checked for AVX-512F and DQ
     unsafe { product_chain(factors, inverse, rho, ops) }
+}
+
+/// `Envelope::dot` of columns, on a CPU that runs AVX-512 (the caller checks).
+pub fn envelope_dot_columns(x: &[&[Envelope]], y: &[&[Envelope]]) -> Vec<Envelope> {
+    // SAFETY: the caller checked for AVX-512F and DQ
+    unsafe { envelope_dot(x, y, false) }
+}
+
+/// `Envelope::sum_of_squares` of columns, on a CPU that runs AVX-512 (the caller checks).
+pub fn envelope_sum_of_squares_columns(x: &[&[Envelope]]) -> Vec<Envelope> {
+    // SAFETY: the caller checked for AVX-512F and DQ
+    unsafe { envelope_dot(x, x, true) }
 }

@@ -489,6 +489,31 @@ mod tests {
                     &bits(&scalar_cross),
                 );
 
+                let each_e = |f: &dyn Fn(usize) -> Envelope| (0..n).map(f).collect::<Vec<_>>();
+                let (a, b, c) = (&ea, &eb, &ec);
+                same(
+                    &w,
+                    &bits(&dot2(a, b, c, a)),
+                    &bits(&each_e(&|i| Envelope::dot(&[a[i], b[i]], &[c[i], a[i]]))),
+                );
+                same(
+                    &w,
+                    &bits(&dot4(a, b, c, a, c, a, b, b)),
+                    &bits(&each_e(&|i| {
+                        Envelope::dot(&[a[i], b[i], c[i], a[i]], &[c[i], a[i], b[i], b[i]])
+                    })),
+                );
+                same(
+                    &w,
+                    &bits(&sum_of_squares1(a)),
+                    &bits(&each_e(&|i| Envelope::sum_of_squares(&[a[i]]))),
+                );
+                same(
+                    &w,
+                    &bits(&sum_of_squares3(a, b, c)),
+                    &bits(&each_e(&|i| Envelope::sum_of_squares(&[a[i], b[i], c[i]]))),
+                );
+
                 same(&w, &bits(&add(&ia, &ib)), &scalar(&ia, &ib, |x, y| x + y));
                 same(&w, &bits(&sub(&ia, &ib)), &scalar(&ia, &ib, |x, y| x - y));
                 same(&w, &bits(&mul(&ia, &ib)), &scalar(&ia, &ib, |x, y| x * y));
