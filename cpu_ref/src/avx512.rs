@@ -533,47 +533,19 @@ kernels!(cross_term(a, b, c, d)
     envelope: envelope_cross_term_columns = envelope_cross_term16
     interval: interval_cross_term_columns = interval_cross_term);
 kernels!(dot2(x0, x1, y0, y1)
-interval: interval_dot2_columns = interval_dot2; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1)]) }));
-});
+    interval: interval_dot2_columns = interval_dot2);
 kernels!(dot3(x0, x1, x2, y0, y1, y2)
-interval: interval_dot3_columns = interval_dot3; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1), cast::<R, Envelope>(y2)]) }));
-});
+    interval: interval_dot3_columns = interval_dot3);
 kernels!(dot4(x0, x1, x2, x3, y0, y1, y2, y3)
-interval: interval_dot4_columns = interval_dot4; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_dot_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2), cast::<R, Envelope>(x3)], &[cast::<R, Envelope>(y0), cast::<R, Envelope>(y1), cast::<R, Envelope>(y2), cast::<R, Envelope>(y3)]) }));
-});
+    interval: interval_dot4_columns = interval_dot4);
 kernels!(sum_of_squares1(x0)
-interval: interval_sum_of_squares1_columns = interval_sum_of_squares1; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0)]) }));
-});
+    interval: interval_sum_of_squares1_columns = interval_sum_of_squares1);
 kernels!(sum_of_squares2(x0, x1)
-interval: interval_sum_of_squares2_columns = interval_sum_of_squares2; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1)]) }));
-});
+    interval: interval_sum_of_squares2_columns = interval_sum_of_squares2);
 kernels!(sum_of_squares3(x0, x1, x2)
-interval: interval_sum_of_squares3_columns = interval_sum_of_squares3; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2)]) }));
-});
+    interval: interval_sum_of_squares3_columns = interval_sum_of_squares3);
 kernels!(sum_of_squares4(x0, x1, x2, x3)
-interval: interval_sum_of_squares4_columns = interval_sum_of_squares4; also
-if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-    // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-    return Some(into_columns(unsafe { envelope_sum_of_squares_columns(&[cast::<R, Envelope>(x0), cast::<R, Envelope>(x1), cast::<R, Envelope>(x2), cast::<R, Envelope>(x3)]) }));
-});
+    interval: interval_sum_of_squares4_columns = interval_sum_of_squares4);
 
 // A reassociable product (`Envelope::reassociated_product`), folded over all its factors in
 // registers, eight lanes at a time, each lane's quantities in a vector of their own: the exact
@@ -703,72 +675,145 @@ fn block_mask(n: usize, i: usize) -> u16 {
     }
 }
 
-/// `Envelope::dot`: the exact products' sum, widened by (n + 1) ULPs of Σ|x·y| and rounded
-/// once; exactly 0 where every product is; `sum_of_squares` keeps its lower end at 0 or more.
+/// `ulp_f32` of each lane: 2^(e − 23) for |x| in [2^e, 2^(e+1)), e held at ≥ −126; ∞ for an
+/// infinite or NaN x.
+#[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_dot(x: &[&[Envelope]], y: &[&[Envelope]], squares: bool) -> Vec<Envelope> {
-    let n = crate::lanes::common_len(&x.iter().chain(y).map(|c| c.len()).collect::<Vec<_>>());
-    let mut out: Vec<Envelope> = Vec::with_capacity(n);
-    let po = out.as_mut_ptr() as *mut f64;
+fn ulp_f32(x: __m512d) -> __m512d {
+    let bits = _mm512_castpd_si512(x);
+    let biased = _mm512_and_si512(_mm512_srli_epi64::<52>(bits), _mm512_set1_epi64(0x7ff));
+    let e = _mm512_max_epi64(biased, _mm512_set1_epi64(1023 - 126));
+    let ulp = _mm512_castsi512_pd(_mm512_slli_epi64::<52>(_mm512_sub_epi64(
+        e,
+        _mm512_set1_epi64(23),
+    )));
+    let special = _mm512_cmpeq_epi64_mask(biased, _mm512_set1_epi64(0x7ff));
+    pick(special, _mm512_set1_pd(f64::INFINITY), ulp)
+}
+
+/// `Envelope::round(.., Acc::Ulp(k))`: each end k ULPs outward, then as `rounded_exact`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn rounded_ulps(lo: __m512d, hi: __m512d, k: f64, bad: __mmask8) -> (__m512d, __m512d) {
+    let lo = _mm512_add_round_pd::<DOWN>(lo, _mm512_mul_pd(_mm512_set1_pd(-k), ulp_f32(lo)));
+    let hi = _mm512_add_round_pd::<UP>(hi, _mm512_mul_pd(_mm512_set1_pd(k), ulp_f32(hi)));
+    rounded_exact(lo, hi, bad)
+}
+
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn nonfinite_ends(lo: __m512d, hi: __m512d) -> __mmask8 {
+    _mm512_fpclass_pd_mask::<NONFINITE>(lo) | _mm512_fpclass_pd_mask::<NONFINITE>(hi)
+}
+
+/// `Envelope`'s ÷: 2.5 ULP for a divisor of magnitude in [2⁻¹²⁶, 2¹²⁶], no bound outside; the
+/// quotient's corners (`pair::div`) rounded outward by the instruction. (`dir::div` rounds
+/// exactly too for f32 ends: its residual cannot underflow there.)
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_div8(al: __m512d, ah: __m512d, bl: __m512d, bh: __m512d) -> (__m512d, __m512d) {
     let zero = _mm512_setzero_pd();
-    let ge = |v: __m512d| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(v, zero);
-    let mut i = 0;
-    while i < n {
-        let m = block_mask(n, i);
-        let (mut s0, mut s1, mut mag) = (zero, zero, zero);
-        let mut bad: __mmask8 = 0;
-        for (a, b) in x.iter().zip(y) {
-            let ((al, ah), (bl, bh)) = (ends8(a, i, m), ends8(b, i, m));
-            bad |=
-                _mm512_fpclass_pd_mask::<NONFINITE>(al) | _mm512_fpclass_pd_mask::<NONFINITE>(ah);
-            bad |=
-                _mm512_fpclass_pd_mask::<NONFINITE>(bl) | _mm512_fpclass_pd_mask::<NONFINITE>(bh);
-            let (l, h, _, _) = factor(bl, bh);
-            let (al, ah, _, _) = factor(al, ah);
-            // f32_product((al, ah), (l, h))
-            let (pl, ph) = (ge(al), ge(ah));
-            let l0 = _mm512_mul_pd(al, pick(pl, l, h));
-            let l1 = _mm512_mul_pd(ah, pick(ph, l, h));
-            let h0 = _mm512_mul_pd(al, pick(pl, h, l));
-            let h1 = _mm512_mul_pd(ah, pick(ph, h, l));
-            let (p0, p1) = (least(l0, l1), greatest(h0, h1));
-            mag = _mm512_add_pd(mag, greatest(magnitude(p0), magnitude(p1)));
-            (s0, s1) = (_mm512_add_pd(s0, p0), _mm512_add_pd(s1, p1));
+    let bad = nonfinite_ends(al, ah) | nonfinite_ends(bl, bh);
+    let (al, ah, _, _) = factor(al, ah);
+    let (bl, bh, near, far) = factor(bl, bh);
+    let unbounded = lt(near, _mm512_set1_pd(f32::MIN_POSITIVE as f64))
+        | lt(_mm512_set1_pd(2f64.powi(126)), far);
+    // pair::quotient_corners
+    let neg = |x: __m512d| _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
+    let flip = lt(bh, zero);
+    let (xl, xh) = (pick(flip, neg(ah), al), pick(flip, neg(al), ah));
+    let (yl, yh) = (pick(flip, neg(bh), bl), pick(flip, neg(bl), bh));
+    let ge = |x: __m512d| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
+    let (lo_by, hi_by) = (pick(ge(xl), yh, yl), pick(ge(xh), yl, yh));
+    let lo = _mm512_div_round_pd::<DOWN>(xl, lo_by);
+    let hi = _mm512_div_round_pd::<UP>(xh, hi_by);
+    rounded_ulps(lo, hi, 2.5, bad | unbounded)
+}
+
+/// `Envelope::inverse_sqrt`: 2 ULP; no bound where x may be ≤ 0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_inverse_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
+    let bad = nonfinite_ends(lo, hi);
+    let (l, h, _, _) = factor(lo, hi);
+    let bad = bad | !lt(_mm512_setzero_pd(), l);
+    // pair::inverse_sqrt: each end's three roundings covered by 2⁻⁵⁰ relative
+    let e = f64::from_bits((1023 - 50) << 52);
+    let one = _mm512_set1_pd(1.0);
+    let ilo = _mm512_mul_pd(
+        _mm512_div_pd(one, _mm512_sqrt_pd(h)),
+        _mm512_set1_pd(1.0 - e),
+    );
+    let ihi = _mm512_mul_pd(
+        _mm512_div_pd(one, _mm512_sqrt_pd(l)),
+        _mm512_set1_pd(1.0 + e),
+    );
+    rounded_ulps(ilo, ihi, 2.0, bad)
+}
+
+/// `Envelope::sqrt`: inherited from 1 / inverseSqrt(x), 0 at 0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn envelope_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
+    let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
+    let tiny = _mm512_set1_pd(f32::MIN_POSITIVE as f64);
+    let bad = nonfinite_ends(lo, hi) | lt(lo, zero);
+    let (l, h, _, _) = factor(lo, hi);
+    let (pl, ph) = envelope_inverse_sqrt8(greatest(l, tiny), greatest(h, tiny));
+    let (rl, rh) = envelope_div8(one, one, pl, ph);
+    let eq0 = |x: __m512d| _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(x, zero);
+    let rl = pick(eq0(l), zero, rl);
+    let (rl, rh) = (pick(eq0(h), zero, rl), pick(eq0(h), zero, rh));
+    (
+        pick(bad, _mm512_set1_pd(f64::NEG_INFINITY), rl),
+        pick(bad, _mm512_set1_pd(f64::INFINITY), rh),
+    )
+}
+
+/// `$f` on eight envelopes of each column at a time.
+macro_rules! envelope_ends_columns {
+    ($name:ident($($a:ident),+) = $f:ident) => {
+        #[target_feature(enable = "avx512f,avx512dq")]
+        fn $name($($a: &[Envelope]),+) -> Vec<Envelope> {
+            let n = crate::lanes::common_len(&[$($a.len()),+]);
+            let mut out: Vec<Envelope> = Vec::with_capacity(n);
+            let po = out.as_mut_ptr() as *mut f64;
+            let mut i = 0;
+            while i < n {
+                let m = block_mask(n, i);
+                let (lo, hi) = $f($({ let e = ends8($a, i, m); e.0 }, { let e = ends8($a, i, m); e.1 }),+);
+                // SAFETY: po holds n elements, and the mask is i's lanes below n
+                unsafe { store8(po, i, m, lo, hi) };
+                i += 8;
+            }
+            // SAFETY: every element below n was stored above
+            unsafe { out.set_len(n) };
+            out
         }
-        // ulp_f32(mag): 2^(e − 23), e held at ≥ −126; ∞ for an infinite or NaN mag
-        let bits = _mm512_castpd_si512(mag);
-        let biased = _mm512_and_si512(_mm512_srli_epi64::<52>(bits), _mm512_set1_epi64(0x7ff));
-        let e = _mm512_max_epi64(biased, _mm512_set1_epi64(1023 - 126));
-        let ulp = _mm512_castsi512_pd(_mm512_slli_epi64::<52>(_mm512_sub_epi64(
-            e,
-            _mm512_set1_epi64(23),
-        )));
-        let special = _mm512_cmpeq_epi64_mask(biased, _mm512_set1_epi64(0x7ff));
-        let ulp = pick(special, _mm512_set1_pd(f64::INFINITY), ulp);
-        let w = _mm512_mul_pd(_mm512_set1_pd(x.len() as f64 + 1.0), ulp);
-        let (lo, hi) = rounded_exact(_mm512_sub_pd(s0, w), _mm512_add_pd(s1, w), 0);
-        let exact_zero = _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(mag, zero);
-        let (lo, hi) = (pick(exact_zero, zero, lo), pick(exact_zero, zero, hi));
-        let (n_inf, inf) = (
-            _mm512_set1_pd(f64::NEG_INFINITY),
-            _mm512_set1_pd(f64::INFINITY),
-        );
-        let (mut lo, mut hi) = (pick(bad, n_inf, lo), pick(bad, inf, hi));
-        if squares {
-            // Envelope::sum_of_squares: mx(lo, 0), then indeterminate where the dot was
-            let d_bad = !(_mm512_cmp_pd_mask::<_CMP_ORD_Q>(lo, hi)
-                & !_mm512_fpclass_pd_mask::<NONFINITE>(lo)
-                & !_mm512_fpclass_pd_mask::<NONFINITE>(hi));
-            lo = pick(d_bad, n_inf, greatest(lo, zero));
-            hi = pick(d_bad, inf, hi);
-        }
-        // SAFETY: po holds n elements, and the mask is i's lanes below n
-        unsafe { store8(po, i, m, lo, hi) };
-        i += 8;
-    }
-    // SAFETY: every element below n was stored above
-    unsafe { out.set_len(n) };
-    out
+    };
+}
+envelope_ends_columns!(envelope_div_columns(a, b) = envelope_div8);
+envelope_ends_columns!(envelope_sqrt_columns(a) = envelope_sqrt8);
+envelope_ends_columns!(envelope_inverse_sqrt_columns(a) = envelope_inverse_sqrt8);
+
+/// `a ÷ b` for envelopes on AVX-512 (the caller has checked); `None` for other scalars.
+pub fn div<R: Real>(a: &[R], b: &[R]) -> Option<Vec<R>> {
+    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
+        // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
+        into_columns(unsafe { envelope_div_columns(cast(a), cast(b)) })
+    })
+}
+pub fn sqrt<R: Real>(a: &[R]) -> Option<Vec<R>> {
+    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
+        // SAFETY: as for div
+        into_columns(unsafe { envelope_sqrt_columns(cast(a)) })
+    })
+}
+pub fn inverse_sqrt<R: Real>(a: &[R]) -> Option<Vec<R>> {
+    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
+        // SAFETY: as for div
+        into_columns(unsafe { envelope_inverse_sqrt_columns(cast(a)) })
+    })
 }
 
 #[target_feature(enable = "avx512f,avx512dq")]
@@ -859,16 +904,4 @@ pub fn envelope_product_chain(
 ) -> Vec<Envelope> {
     // SAFETY: the caller checked for AVX-512F and DQ
     unsafe { product_chain(factors, inverse, rho, ops) }
-}
-
-/// `Envelope::dot` of columns, on a CPU that runs AVX-512 (the caller checks).
-pub fn envelope_dot_columns(x: &[&[Envelope]], y: &[&[Envelope]]) -> Vec<Envelope> {
-    // SAFETY: the caller checked for AVX-512F and DQ
-    unsafe { envelope_dot(x, y, false) }
-}
-
-/// `Envelope::sum_of_squares` of columns, on a CPU that runs AVX-512 (the caller checks).
-pub fn envelope_sum_of_squares_columns(x: &[&[Envelope]]) -> Vec<Envelope> {
-    // SAFETY: the caller checked for AVX-512F and DQ
-    unsafe { envelope_dot(x, x, true) }
 }

@@ -218,10 +218,11 @@ lane_op!(
 );
 with_kernel!(pub fn mul = mul_lanes(a, b));
 lane_op!(
-    pub fn div<R: Real>(a: R, b: R) -> R {
+    fn div_lanes<R: Real>(a: R, b: R) -> R {
         a / b
     }
 );
+with_kernel!(pub fn div = div_lanes(a, b));
 lane_op!(
     pub fn neg<R: Real>(a: R) -> R {
         -a
@@ -233,15 +234,17 @@ lane_op!(
     }
 );
 lane_op!(
-    pub fn sqrt<R: Real>(a: R) -> R {
+    fn sqrt_lanes<R: Real>(a: R) -> R {
         a.sqrt()
     }
 );
+with_kernel!(pub fn sqrt = sqrt_lanes(a));
 lane_op!(
-    pub fn inverse_sqrt<R: Real>(a: R) -> R {
+    fn inverse_sqrt_lanes<R: Real>(a: R) -> R {
         a.inverse_sqrt()
     }
 );
+with_kernel!(pub fn inverse_sqrt = inverse_sqrt_lanes(a));
 lane_op!(
     pub fn saturate<R: Real>(a: R) -> R {
         a.saturate()
