@@ -128,9 +128,9 @@ fn interval_mul(a: __m512d, b: __m512d) -> __m512d {
 }
 
 // The envelope's ends are f32 values (or infinite), so its kernels work on f32 lanes: eight
-// envelopes a vector instead of four, converted exactly on the way in (see `narrow`) and out. A directed f32
-// operation rounds the exact result once, as `f32_down` and `f32_up` do after the exact (or
-// outward-rounded) f64 result.
+// envelopes a vector instead of four, converted exactly on the way in (see `narrow`) and out.
+// A directed f32 operation rounds the exact result once, as `f32_down` and `f32_up` do after the
+// exact (or outward-rounded) f64 result.
 
 /// Sixteen f32 lanes: the ends of eight envelopes.
 #[derive(Clone, Copy)]
@@ -172,7 +172,8 @@ fn nonfinite16(x: Ends) -> __mmask16 {
     _mm512_fpclass_ps_mask::<NONFINITE>(x.0)
 }
 
-/// `flushed` on f32 ends.
+/// WGSL's flush of subnormals (`Envelope::ftz`, and the last step of `Envelope::round`): a lower
+/// end in (0, 2⁻¹²⁶) and an upper end in (−2⁻¹²⁶, 0) become 0.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
 fn flushed16(x: Ends) -> Ends {
@@ -781,7 +782,9 @@ macro_rules! envelope_ends_columns {
             let mut i = 0;
             while i < n {
                 let m = block_mask(n, i);
-                let (lo, hi) = $f($({ let e = ends8($a, i, m); e.0 }, { let e = ends8($a, i, m); e.1 }),+);
+                // each column's eight envelopes as (lower ends, upper ends)
+                $(let $a = ends8($a, i, m);)+
+                let (lo, hi) = $f($($a.0, $a.1),+);
                 // SAFETY: po holds n elements, and the mask is i's lanes below n
                 unsafe { store8(po, i, m, lo, hi) };
                 i += 8;
