@@ -8,7 +8,7 @@ use crate::interp::{Filter, Interp, Resources, Val};
 use crate::kernel::{Kernel, Textures};
 use crate::shader::{Program, Reflected, Ty};
 use crate::texture::{Bound, Uploaded};
-use crate::verdict::{judge, ApproxCost, CaseRecord, KernelStats, Verdict};
+use crate::verdict::{judge, keep, ApproxCost, Candidates, CaseRecord, KernelStats, Verdict};
 use cpu_ref::{Envelope, Interval, Real};
 use rayon::prelude::*;
 use std::mem::MaybeUninit;
@@ -478,27 +478,42 @@ pub fn run_batch(
     });
     let cpu = cpu?;
     let (si, so) = (p.reflected.in_stride(), p.reflected.out_stride());
-    let verdicts: Vec<Verdict> = (0..n)
-        .into_par_iter()
-        .map(|i| {
-            let r = i * so..(i + 1) * so;
-            judge(
-                &out[r.clone()],
-                &cpu.envelope[r.clone()],
-                &cpu.math[r.clone()],
-                &cpu.reference[r.clone()],
-                &cpu.reference_value[r],
-                p.kernel.budget,
-                in_domain[i],
-                white[i],
-                p.kernel.relative_to_length,
-            )
+    // The verdicts and their counts in parallel, a chunk of cases at a time; the cases kept for
+    // the report are chosen from each chunk's candidates, in case order, as one pass would.
+    let mut verdicts: Vec<Verdict> = Vec::with_capacity(n);
+    let parts: Vec<(KernelStats, Candidates)> = verdicts.spare_capacity_mut()[..n]
+        .par_chunks_mut(CPU_CHUNK)
+        .enumerate()
+        .map(|(c, chunk)| {
+            let (mut counts, mut candidates) = (stats.empty_like(), Candidates::default());
+            for (k, slot) in chunk.iter_mut().enumerate() {
+                let i = c * CPU_CHUNK + k;
+                let r = i * so..(i + 1) * so;
+                let v = judge(
+                    &out[r.clone()],
+                    &cpu.envelope[r.clone()],
+                    &cpu.math[r.clone()],
+                    &cpu.reference[r.clone()],
+                    &cpu.reference_value[r],
+                    p.kernel.budget,
+                    in_domain[i],
+                    white[i],
+                    p.kernel.relative_to_length,
+                );
+                counts.count(&v);
+                candidates.offer(i, &v);
+                slot.write(v);
+            }
+            (counts, candidates)
         })
         .collect();
-    for (i, &v) in verdicts.iter().enumerate() {
-        let r = i * so..(i + 1) * so;
-        stats.add(
-            || CaseRecord {
+    // SAFETY: the chunks cover 0..n, and each wrote every one of its slots.
+    unsafe { verdicts.set_len(n) };
+    for (counts, candidates) in parts {
+        stats.merge_counts(&counts);
+        for (i, v) in candidates.in_order() {
+            let r = i * so..(i + 1) * so;
+            let record = || CaseRecord {
                 args: args[i * si..(i + 1) * si].to_vec(),
                 gpu: out[r.clone()].to_vec(),
                 envelope: cpu.envelope[r.clone()]
@@ -516,9 +531,15 @@ pub fn run_batch(
                 .map(|e| (e.lo, e.hi))
                 .collect(),
                 verdict: v,
-            },
-            &v,
-        );
+            };
+            keep(
+                &mut stats.worst,
+                &mut stats.failures,
+                |r| &r.verdict,
+                &v,
+                record,
+            );
+        }
     }
     Ok(verdicts)
 }

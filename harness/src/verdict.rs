@@ -179,6 +179,61 @@ pub struct ApproxCost {
 
 pub const KEEP_FAILURES: usize = 8;
 
+/// Which cases statistics keep for the report: the first of the worst, and the first
+/// KEEP_FAILURES failures of each severity. `rec` builds a case's record only when it is kept.
+pub fn keep<T: Clone>(
+    worst: &mut Option<T>,
+    failures: &mut Vec<T>,
+    verdict: impl Fn(&T) -> &Verdict,
+    v: &Verdict,
+    rec: impl FnOnce() -> T,
+) {
+    let worse = match worst {
+        None => true,
+        Some(w) => v.worse_than(verdict(w)),
+    };
+    // (counted only for a failure: the kept ones are few, the cases many)
+    let keep_failure = !v.pass()
+        && failures
+            .iter()
+            .filter(|f| verdict(f).severity() == v.severity())
+            .count()
+            < KEEP_FAILURES;
+    if worse || keep_failure {
+        let r = rec();
+        if keep_failure {
+            failures.push(r.clone());
+        }
+        if worse {
+            *worst = Some(r);
+        }
+    }
+}
+
+/// The cases of one part of a batch that `keep` may keep, by index: a case the part does not keep
+/// cannot be kept by the whole either (the whole's worst so far is at least as bad as the part's,
+/// and its failures of a severity at least as many), so offering the whole these, in order, keeps
+/// what one pass over every case keeps.
+#[derive(Default)]
+pub struct Candidates {
+    worst: Option<(usize, Verdict)>,
+    failures: Vec<(usize, Verdict)>,
+}
+
+impl Candidates {
+    pub fn offer(&mut self, i: usize, v: &Verdict) {
+        keep(&mut self.worst, &mut self.failures, |c| &c.1, v, || (i, *v));
+    }
+    /// The candidates in case order, each once.
+    pub fn in_order(self) -> Vec<(usize, Verdict)> {
+        let mut all = self.failures;
+        all.extend(self.worst);
+        all.sort_by_key(|c| c.0);
+        all.dedup_by_key(|c| c.0);
+        all
+    }
+}
+
 impl KernelStats {
     pub fn new(kernel: &str, signature: String, domain: &str, budget: f64) -> Self {
         KernelStats {
@@ -190,6 +245,11 @@ impl KernelStats {
         }
     }
     pub fn add(&mut self, rec: impl FnOnce() -> CaseRecord, v: &Verdict) {
+        self.count(v);
+        keep(&mut self.worst, &mut self.failures, |r| &r.verdict, v, rec);
+    }
+    /// The counts and the distributions of one case, without the cases kept for the report.
+    pub fn count(&mut self, v: &Verdict) {
         self.cases += 1;
         self.in_domain += v.in_domain as u64;
         self.unjudged += !v.judged as u64;
@@ -204,27 +264,28 @@ impl KernelStats {
         if v.in_domain {
             self.widths.push(v.width as f32);
         }
-        let worse = match &self.worst {
-            None => true,
-            Some(w) => v.worse_than(&w.verdict),
-        };
-        // (counted only for a failure: the kept ones are few, the cases many)
-        let keep_failure = !v.pass()
-            && self
-                .failures
-                .iter()
-                .filter(|f| f.verdict.severity() == v.severity())
-                .count()
-                < KEEP_FAILURES;
-        if worse || keep_failure {
-            let r = rec();
-            if keep_failure {
-                self.failures.push(r.clone());
-            }
-            if worse {
-                self.worst = Some(r);
-            }
-        }
+    }
+    /// Statistics of no cases yet, for the same kernel: one part of a batch.
+    pub fn empty_like(&self) -> Self {
+        KernelStats::new(
+            &self.kernel,
+            self.signature.clone(),
+            &self.domain,
+            self.budget,
+        )
+    }
+    /// The counts of cases that come after these (`count`'s part of `add`).
+    pub fn merge_counts(&mut self, later: &KernelStats) {
+        self.cases += later.cases;
+        self.in_domain += later.in_domain;
+        self.unjudged += later.unjudged;
+        self.conformance += later.conformance;
+        self.correctness += later.correctness;
+        self.stability += later.stability;
+        self.nonfinite += later.nonfinite;
+        self.indeterminate += later.indeterminate;
+        self.ulps.extend_from_slice(&later.ulps);
+        self.widths.extend_from_slice(&later.widths);
     }
     /// Close the statistics (medians).
     pub fn finish(&mut self) {
@@ -258,5 +319,87 @@ impl KernelStats {
             && self.conformance == self.judged()
             && self.correctness == self.judged()
             && self.stability == self.in_domain
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Statistics folded a chunk at a time (counts, then each chunk's candidates in order) keep
+    /// what one pass of `add` over every case keeps: the same counts, the same worst case and the
+    /// same failures, ties in the ULP error and every severity among them.
+    #[test]
+    fn statistics_by_chunks_keep_what_one_pass_keeps() {
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = move || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        let verdicts: Vec<Verdict> = (0..5000)
+            .map(|_| {
+                let r = next();
+                Verdict {
+                    in_domain: r & 1 == 0,
+                    judged: r & 6 != 0,
+                    conformance: r % 61 != 0,
+                    correctness: r % 89 != 0,
+                    stability: r % 47 != 0,
+                    indeterminate: r % 53 == 0,
+                    nonfinite: false,
+                    // few distinct values, so that ties happen
+                    ulp: ((r >> 20) % 17) as f64 * 0.5,
+                    width: ((r >> 30) % 5) as f64 * 1e-4,
+                }
+            })
+            .collect();
+        let record = |i: usize, v: &Verdict| CaseRecord {
+            args: vec![i as f32],
+            gpu: vec![],
+            envelope: vec![],
+            math: vec![],
+            reference: vec![],
+            verdict: *v,
+        };
+        let mut one = KernelStats::new("k", String::new(), "", 1.0);
+        for (i, v) in verdicts.iter().enumerate() {
+            one.add(|| record(i, v), v);
+        }
+        for chunk in [1, 7, 64, 1000, 5000] {
+            let mut whole = KernelStats::new("k", String::new(), "", 1.0);
+            for (c, part) in verdicts.chunks(chunk).enumerate() {
+                let (mut counts, mut candidates) = (whole.empty_like(), Candidates::default());
+                for (k, v) in part.iter().enumerate() {
+                    counts.count(v);
+                    candidates.offer(c * chunk + k, v);
+                }
+                whole.merge_counts(&counts);
+                for (i, v) in candidates.in_order() {
+                    keep(
+                        &mut whole.worst,
+                        &mut whole.failures,
+                        |r| &r.verdict,
+                        &v,
+                        || record(i, &v),
+                    );
+                }
+            }
+            let key = |s: &KernelStats| {
+                (
+                    (s.cases, s.in_domain, s.unjudged, s.conformance),
+                    (s.correctness, s.stability, s.indeterminate),
+                    s.worst.as_ref().map(|w| w.args[0]),
+                    s.failures.iter().map(|f| f.args[0]).collect::<Vec<_>>(),
+                    (s.ulps.clone(), s.widths.clone()),
+                )
+            };
+            assert!(
+                one.failures.len() > KEEP_FAILURES,
+                "the cases fail too rarely to test"
+            );
+            assert_eq!(key(&whole), key(&one), "chunks of {chunk}");
+        }
     }
 }
