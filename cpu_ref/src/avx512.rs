@@ -602,17 +602,63 @@ fn magnitude(x: __m512d) -> __m512d {
     _mm512_abs_pd(x)
 }
 
+/// WGSL's flush of subnormals on eight lanes' ends (`Envelope::ftz`, and the last step of
+/// `Envelope::round`): a lower end in (0, 2⁻¹²⁶) and an upper end in (−2⁻¹²⁶, 0) become 0.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn flushed8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
+    let (zero, tiny) = (
+        _mm512_setzero_pd(),
+        _mm512_set1_pd(f32::MIN_POSITIVE as f64),
+    );
+    (
+        pick(lt(zero, lo) & lt(lo, tiny), zero, lo),
+        pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi),
+    )
+}
+
+/// Where `x ≥ 0`.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn nonnegative(x: __m512d) -> __mmask8 {
+    _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, _mm512_setzero_pd())
+}
+
+/// `pair::quotient_corners` of (xl, xh) ÷ (yl, yh), a divisor that excludes 0: the (dividend,
+/// divisor) of the least quotient and of the greatest.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn quotient_corners8(
+    xl: __m512d,
+    xh: __m512d,
+    yl: __m512d,
+    yh: __m512d,
+) -> ((__m512d, __m512d), (__m512d, __m512d)) {
+    let neg = |x: __m512d| _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
+    let flip = lt(yh, _mm512_setzero_pd());
+    let (xl, xh) = (pick(flip, neg(xh), xl), pick(flip, neg(xl), xh));
+    let (yl, yh) = (pick(flip, neg(yh), yl), pick(flip, neg(yl), yh));
+    (
+        (xl, pick(nonnegative(xl), yh, yl)),
+        (xh, pick(nonnegative(xh), yl, yh)),
+    )
+}
+
+/// WGSL bounds a division only for divisors of magnitude in [2⁻¹²⁶, 2¹²⁶]: where (near, far)
+/// leaves that.
+#[inline]
+#[target_feature(enable = "avx512f,avx512dq")]
+fn unbounded_divisor(near: __m512d, far: __m512d) -> __mmask8 {
+    lt(near, _mm512_set1_pd(f32::MIN_POSITIVE as f64)) | lt(_mm512_set1_pd(2f64.powi(126)), far)
+}
+
 /// One factor's flushed ends (`Envelope::ftz`) and its (near, far) magnitudes
 /// (`Envelope::magnitudes`).
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
 fn factor(lo: __m512d, hi: __m512d) -> (__m512d, __m512d, __m512d, __m512d) {
-    let (zero, tiny) = (
-        _mm512_setzero_pd(),
-        _mm512_set1_pd(f32::MIN_POSITIVE as f64),
-    );
-    let l = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
-    let h = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
+    let zero = _mm512_setzero_pd();
+    let (l, h) = flushed8(lo, hi);
     let holds_zero =
         _mm512_cmp_pd_mask::<_CMP_LE_OQ>(l, zero) & _mm512_cmp_pd_mask::<_CMP_GE_OQ>(h, zero);
     let near = pick(holds_zero, zero, least(magnitude(l), magnitude(h)));
@@ -624,17 +670,13 @@ fn factor(lo: __m512d, hi: __m512d) -> (__m512d, __m512d, __m512d, __m512d) {
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
 fn rounded_exact(lo: __m512d, hi: __m512d, bad: __mmask8) -> (__m512d, __m512d) {
-    let (zero, tiny) = (
-        _mm512_setzero_pd(),
-        _mm512_set1_pd(f32::MIN_POSITIVE as f64),
-    );
+    let zero = _mm512_setzero_pd();
     let lo = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<DOWN>(lo));
     let hi = _mm512_cvtps_pd(_mm512_cvt_roundpd_ps::<UP>(hi));
     let max = _mm512_set1_pd(f32::MAX as f64);
     let overflow = !(_mm512_cmp_pd_mask::<_CMP_GE_OQ>(lo, _mm512_sub_pd(zero, max))
         & _mm512_cmp_pd_mask::<_CMP_LE_OQ>(hi, max));
-    let lo = pick(lt(zero, lo) & lt(lo, tiny), zero, lo);
-    let hi = pick(lt(hi, zero) & lt(_mm512_sub_pd(zero, tiny), hi), zero, hi);
+    let (lo, hi) = flushed8(lo, hi);
     let (lo, hi) = (_mm512_add_pd(lo, zero), _mm512_add_pd(hi, zero));
     let bad = overflow | bad;
     (
@@ -713,22 +755,13 @@ fn nonfinite_ends(lo: __m512d, hi: __m512d) -> __mmask8 {
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
 fn envelope_div8(al: __m512d, ah: __m512d, bl: __m512d, bh: __m512d) -> (__m512d, __m512d) {
-    let zero = _mm512_setzero_pd();
     let bad = nonfinite_ends(al, ah) | nonfinite_ends(bl, bh);
     let (al, ah, _, _) = factor(al, ah);
     let (bl, bh, near, far) = factor(bl, bh);
-    let unbounded = lt(near, _mm512_set1_pd(f32::MIN_POSITIVE as f64))
-        | lt(_mm512_set1_pd(2f64.powi(126)), far);
-    // pair::quotient_corners
-    let neg = |x: __m512d| _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
-    let flip = lt(bh, zero);
-    let (xl, xh) = (pick(flip, neg(ah), al), pick(flip, neg(al), ah));
-    let (yl, yh) = (pick(flip, neg(bh), bl), pick(flip, neg(bl), bh));
-    let ge = |x: __m512d| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
-    let (lo_by, hi_by) = (pick(ge(xl), yh, yl), pick(ge(xh), yl, yh));
+    let ((xl, lo_by), (xh, hi_by)) = quotient_corners8(al, ah, bl, bh);
     let lo = _mm512_div_round_pd::<DOWN>(xl, lo_by);
     let hi = _mm512_div_round_pd::<UP>(xh, hi_by);
-    rounded_ulps(lo, hi, 2.5, bad | unbounded)
+    rounded_ulps(lo, hi, 2.5, bad | unbounded_divisor(near, far))
 }
 
 /// `Envelope::inverse_sqrt`: 2 ULP; no bound where x may be ≤ 0.
@@ -835,25 +868,16 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
             let (lo, hi) = ends8(f, i, m);
             let (l, h, near, far) = factor(lo, hi);
             if inv {
-                // chain_div: WGSL bounds a division only for divisors in [2⁻¹²⁶, 2¹²⁶]
-                let bad = lt(near, tiny) | lt(_mm512_set1_pd(2f64.powi(126)), far);
+                // chain_div
                 let q = _mm512_div_pd(largest, least(near, one));
                 // pair::div_nearest(product, (l, h))
-                let flip = lt(h, zero);
-                let neg = |x: __m512d| _mm512_xor_pd(x, _mm512_set1_pd(-0.0));
-                let xl = pick(flip, neg(p1), p0);
-                let xh = pick(flip, neg(p0), p1);
-                let yl = pick(flip, neg(h), l);
-                let yh = pick(flip, neg(l), h);
-                let ge = |x| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
-                let (lo_by, hi_by) = (pick(ge(xl), yh, yl), pick(ge(xh), yl, yh));
+                let ((xl, lo_by), (xh, hi_by)) = quotient_corners8(p0, p1, l, h);
                 (p0, p1) = (_mm512_div_pd(xl, lo_by), _mm512_div_pd(xh, hi_by));
                 smallest = _mm512_div_pd(smallest, greatest(far, one));
-                largest = pick(bad, inf, q);
+                largest = pick(unbounded_divisor(near, far), inf, q);
             } else {
                 // chain_mul: f32_product(product, (l, h)) and the magnitudes
-                let ge = |x| _mm512_cmp_pd_mask::<_CMP_GE_OQ>(x, zero);
-                let (pl, ph) = (ge(p0), ge(p1));
+                let (pl, ph) = (nonnegative(p0), nonnegative(p1));
                 let l0 = _mm512_mul_pd(p0, pick(pl, l, h));
                 let l1 = _mm512_mul_pd(p1, pick(ph, l, h));
                 let h0 = _mm512_mul_pd(p0, pick(pl, h, l));
