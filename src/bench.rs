@@ -1,13 +1,14 @@
 //! `pbrcheck bench`: what checking costs, measured side by side in one run.
 
-use crate::{open_gpu, with_spinner, Failure, GpuArgs};
-use cpu_ref::{Envelope, Interval, Real};
+use crate::{open_gpu, with_spinner, GpuArgs};
 use harness::cases;
+use harness::check::KernelStats;
 use harness::check::{arguments, for_each_cpu_chunk, interpret, prepare, run_batch, CPU_CHUNK};
 use harness::kernel::find;
 use harness::shader::{Program, Source};
-use harness::verdict::KernelStats;
+use harness::Error;
 use std::time::Instant;
+use wgsl_cpu::{Envelope, Interval, Real};
 
 #[derive(clap::Subcommand)]
 pub enum BenchCommand {
@@ -85,7 +86,7 @@ fn median(mut v: Vec<f64>) -> f64 {
     v[v.len() / 2]
 }
 
-pub fn run(c: BenchCommand) -> Result<u8, Failure> {
+pub fn run(c: BenchCommand) -> Result<u8, Error> {
     match c {
         BenchCommand::Throughput {
             cases: n,
@@ -122,7 +123,7 @@ fn emit<T: serde::Serialize>(
     adapter: &harness::gpu::AdapterReport,
     json: bool,
     report: Option<std::path::PathBuf>,
-) -> Result<u8, Failure> {
+) -> Result<u8, Error> {
     let j = serde_json::json!({ "adapter": adapter, name: cost });
     if json {
         println!("{}", serde_json::to_string_pretty(&j).unwrap());
@@ -138,10 +139,7 @@ fn emit<T: serde::Serialize>(
             .and_then(|_| {
                 harness::report::write_atomic(&dir, &format!("{name}.json"), text.as_bytes())
             })
-            .map_err(|e| Failure {
-                code: crate::EXIT_FAIL,
-                message: format!("{}: cannot write the report: {e}", dir.display()),
-            })?;
+            .map_err(|e| Error::output(&dir, e))?;
         eprintln!("report: {}", dir.join(format!("{name}.html")).display());
     }
     Ok(0)
@@ -155,7 +153,7 @@ fn ibl(
     json: bool,
     report: Option<std::path::PathBuf>,
     ga: &GpuArgs,
-) -> Result<u8, Failure> {
+) -> Result<u8, Error> {
     if size < 8
         || !size.is_power_of_two()
         || cases == 0
@@ -163,13 +161,13 @@ fn ibl(
         || heat.0 == 0
         || heat.1 == 0
     {
-        return Err(Failure::usage(
+        return Err(Error::input(
             "--size must be a power of two of at least 8, --cases and --heat positive, --samples at least 2",
         ));
     }
     let gpu = open_gpu(ga)?;
-    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
-    let settings = harness::ibl_cost::IblSettings {
+    let program = Program::compile(Source::shipped())?;
+    let settings = harness::study::ibl::IblSettings {
         face_width: size,
         levels: (size.trailing_zeros() as usize - 1).min(6),
         truth_samples: samples,
@@ -179,9 +177,8 @@ fn ibl(
         ..Default::default()
     };
     let cost = with_spinner("measuring ", |progress| {
-        harness::ibl_cost::ibl_cost(&gpu, &program, &settings, progress)
-    })
-    .map_err(Failure::usage)?;
+        harness::study::ibl::ibl_cost(&gpu, &program, &settings, progress)
+    })?;
     emit(
         "ibl",
         &cost,
@@ -200,18 +197,17 @@ fn lights(
     json: bool,
     report: Option<std::path::PathBuf>,
     ga: &GpuArgs,
-) -> Result<u8, Failure> {
+) -> Result<u8, Error> {
     if cases == 0 || samples < 2 || heat.0 == 0 || heat.1 == 0 {
-        return Err(Failure::usage(
+        return Err(Error::input(
             "--cases, --heat must be positive and --samples at least 2",
         ));
     }
     let gpu = open_gpu(ga)?;
-    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
+    let program = Program::compile(Source::shipped())?;
     let cost = with_spinner("measuring ", |progress| {
-        harness::approximation::lights_cost(&gpu, &program, cases, samples, heat, progress)
-    })
-    .map_err(Failure::usage)?;
+        harness::study::lights::lights_cost(&gpu, &program, cases, samples, heat, progress)
+    })?;
     emit(
         "lights",
         &cost,
@@ -223,11 +219,11 @@ fn lights(
     )
 }
 
-fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, Failure> {
+fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, Error> {
     let gpu = open_gpu(ga)?;
-    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
+    let program = Program::compile(Source::shipped())?;
     let kernel = find("brdf_standard").unwrap();
-    let p = prepare(kernel, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
+    let p = prepare(kernel, &program, &gpu)?;
     let batch = cases::sample(n, 7);
     let harness::check::Arguments { kept, args, .. } = arguments(&p.kernel, &batch);
     let n = kept.len();
@@ -343,7 +339,7 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
             "d_end_to_end": d,
             "harmonic_bound_b_c": bound,
             "d_over_bound": d / bound,
-            "instruction_set": format!("{:?}", cpu_ref::lanes::isa()),
+            "instruction_set": format!("{:?}", wgsl_cpu::lanes::isa()),
             "ns_per_lane_one_thread": ops
                 .iter()
                 .map(|(k, v)| (k.to_string(), serde_json::json!(v)))
@@ -372,14 +368,14 @@ fn throughput(n: usize, repeat: usize, json: bool, ga: &GpuArgs) -> Result<u8, F
         let ops: Vec<String> = ops.iter().map(|(k, v)| format!("{k} {v:.2}")).collect();
         println!(
             "(e) ns per lane of a column operation, one thread, {:?}: {}",
-            cpu_ref::lanes::isa(),
+            wgsl_cpu::lanes::isa(),
             ops.join(", ")
         );
     }
     Ok(0)
 }
 
-/// Nanoseconds per lane of the interpreter's column operations (`cpu_ref::lanes`) on the two
+/// Nanoseconds per lane of the interpreter's column operations (`wgsl_cpu::lanes`) on the two
 /// interval scalars, one thread, over a column of one CPU chunk of the batch's own argument values
 /// (each first divided by 3, so that it is an interval of some width, as values inside an
 /// interpretation are): where (c)'s time goes.
@@ -405,7 +401,7 @@ fn operation_costs(args: &[f32], repeat: usize) -> Vec<(&'static str, f64)> {
                 .collect(),
         )
     }
-    use cpu_ref::lanes;
+    use wgsl_cpu::lanes;
     vec![
         ("envelope +", cost::<Envelope>(args, repeat, lanes::add)),
         ("envelope ×", cost::<Envelope>(args, repeat, lanes::mul)),

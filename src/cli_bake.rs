@@ -1,10 +1,10 @@
 //! `pbrcheck bake`: an environment's image based lighting, baked on the GPU, as files.
 
-use crate::{open_gpu, Failure, GpuArgs, EXIT_FAIL};
-use harness::bake::DfgAxis;
-use harness::ibl_cost::{bake, bake_dfg, IblSettings};
+use crate::{open_gpu, GpuArgs};
+use harness::bake::skybox::{draw_skybox, Camera};
+use harness::bake::{bake_dfg, bake_environment, DfgAxis, DFG_BAKE_SAMPLES};
 use harness::shader::{Program, Source};
-use harness::skybox::{draw_skybox, Camera};
+use harness::Error;
 use images::Image;
 use std::path::{Path, PathBuf};
 
@@ -42,9 +42,9 @@ pub struct BakeArgs {
 /// The skybox view `bake` draws, in pixels (2:1: at 60° vertical, 98° across).
 const SKYBOX_SIZE: (usize, usize) = (512, 256);
 
-pub fn run(a: BakeArgs) -> Result<u8, Failure> {
+pub fn run(a: BakeArgs) -> Result<u8, Error> {
     if a.size < 2 || !a.size.is_power_of_two() {
-        return Err(Failure::usage(format!(
+        return Err(Error::input(format!(
             "--size {}: must be a power of two of at least 2",
             a.size
         )));
@@ -52,48 +52,36 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
     let chain = a.size.trailing_zeros() as usize + 1;
     let levels = a.levels.unwrap_or(chain.min(6));
     if levels == 0 || levels > chain {
-        return Err(Failure::usage(format!(
+        return Err(Error::input(format!(
             "--levels {levels}: must be between 1 and {chain} for faces of {} px",
             a.size
         )));
     }
     if a.samples == 0 || a.dfg_size == 0 {
-        return Err(Failure::usage("--samples and --dfg-size must be positive"));
+        return Err(Error::input("--samples and --dfg-size must be positive"));
     }
     let gpu = open_gpu(&a.gpu)?;
-    let program = Program::compile(Source::shipped()).map_err(|e| Failure::usage(e.message))?;
-    let settings = IblSettings {
-        face_width: a.size,
-        levels,
-        ld_samples: a.samples,
-        ..Default::default()
-    };
+    let program = Program::compile(Source::shipped())?;
     let bar = indicatif::ProgressBar::new_spinner();
     bar.enable_steady_tick(std::time::Duration::from_millis(200));
     bar.set_message(format!("prefiltering {}", a.environment));
-    let (baked, hit) = bake(&gpu, &program, &a.environment, &settings).map_err(Failure::usage)?;
+    let (baked, hit) = bake_environment(&gpu, &program, &a.environment, a.size, levels, a.samples)?;
     bar.set_message("DFG table");
     let (dfg, dfg_hit) = bake_dfg(
         &gpu,
         &program,
         a.dfg_size,
         DfgAxis::Roughness,
-        settings.dfg_samples,
-    )
-    .map_err(Failure::usage)?;
+        DFG_BAKE_SAMPLES,
+    )?;
     bar.set_message("skybox");
     let (sky_w, sky_h) = SKYBOX_SIZE;
-    let sky = draw_skybox(&gpu, &program, &baked.cube, &Camera::DEFAULT, SKYBOX_SIZE)
-        .map_err(|e| Failure::usage(e.0))?;
+    let sky = draw_skybox(&gpu, &program, &baked.cube, &Camera::DEFAULT, SKYBOX_SIZE)?;
     bar.finish_and_clear();
     for w in &baked.warnings {
         eprintln!("warning: {w}");
     }
-    let write_error = |p: &Path, e: String| Failure {
-        code: EXIT_FAIL,
-        message: format!("{}: cannot write: {e}", p.display()),
-    };
-    std::fs::create_dir_all(&a.out).map_err(|e| write_error(&a.out, e.to_string()))?;
+    std::fs::create_dir_all(&a.out).map_err(|e| Error::output(&a.out, e))?;
     let dfg_image = Image {
         width: dfg.size,
         height: dfg.size,
@@ -103,7 +91,7 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
             .flat_map(|j| dfg.texels[j * dfg.size..(j + 1) * dfg.size].to_vec())
             .collect(),
     };
-    write_pair(&a.out, "dfg", &dfg_image, 1.0).map_err(|(p, e)| write_error(&p, e))?;
+    write_pair(&a.out, "dfg", &dfg_image, 1.0)?;
     for (m, level) in baked.ld.levels.iter().enumerate() {
         let w = level.width;
         let mut rgb = vec![[0f32; 3]; 6 * w * w];
@@ -123,15 +111,14 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
             &format!("prefiltered-{m}"),
             &image,
             exposure(&image),
-        )
-        .map_err(|(p, e)| write_error(&p, e))?;
+        )?;
     }
     let sky = Image {
         width: sky_w,
         height: sky_h,
         rgb: sky,
     };
-    write_pair(&a.out, "skybox", &sky, exposure(&sky)).map_err(|(p, e)| write_error(&p, e))?;
+    write_pair(&a.out, "skybox", &sky, exposure(&sky))?;
     let sh = serde_json::json!({
         "environment": baked.name,
         "order": ["Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22"],
@@ -143,7 +130,7 @@ pub fn run(a: BakeArgs) -> Result<u8, Failure> {
         "sh9.json",
         serde_json::to_string_pretty(&sh).unwrap().as_bytes(),
     )
-    .map_err(|e| write_error(&a.out.join("sh9.json"), e.to_string()))?;
+    .map_err(|e| Error::output(a.out.join("sh9.json"), e))?;
     let cached = |h: bool| if h { " (from the cache)" } else { "" };
     eprintln!(
         "baked {}: {} prefiltered levels of {} px{}, DFG {}²{} into {}",
@@ -174,20 +161,15 @@ fn exposure(image: &Image) -> f32 {
 }
 
 /// NAME.exr (exact values) and NAME.png (a preview at the given exposure).
-fn write_pair(
-    dir: &Path,
-    name: &str,
-    image: &Image,
-    exposure: f32,
-) -> Result<(), (PathBuf, String)> {
+fn write_pair(dir: &Path, name: &str, image: &Image, exposure: f32) -> Result<(), Error> {
     let exr = dir.join(format!("{name}.exr"));
-    images::write_exr(&exr, image).map_err(|e| (exr.clone(), e.to_string()))?;
+    images::write_exr(&exr, image)?;
     let png = dir.join(format!("{name}.png"));
     images::write_png(
         &png,
         image.width,
         image.height,
         &images::to_srgb8(image, exposure),
-    )
-    .map_err(|e| (png.clone(), e.to_string()))
+    )?;
+    Ok(())
 }

@@ -1,11 +1,8 @@
-//! `pbrcheck check`.
+//! `pbrcheck check`: the driver's check, with progress bars and the report.
 
-use crate::{load_program, open_gpu, with_spinner, Failure, GpuArgs, ShaderArgs, EXIT_FAIL};
-use harness::cases;
-use harness::check::{approximation_cost, prepare, run_batch};
-use harness::kernel::{find, registry, Kernel};
+use crate::{load_program, open_gpu, GpuArgs, ShaderArgs, EXIT_FAIL};
 use harness::report;
-use harness::verdict::KernelStats;
+use harness::{Check, Error, Progress};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 
@@ -15,7 +12,7 @@ pub struct CheckArgs {
     #[arg(long = "kernel", value_name = "NAME")]
     pub kernels: Vec<String>,
     /// Random cases per kernel, on top of the hard-case catalog.
-    #[arg(long, default_value_t = 10_000_000)]
+    #[arg(long, default_value_t = harness::driver::MAIN_JOB_CASES)]
     pub cases: usize,
     /// Seed of the random cases: the same seed gives the same cases.
     #[arg(long, default_value_t = 1)]
@@ -38,169 +35,75 @@ pub struct CheckArgs {
     pub gpu: GpuArgs,
 }
 
-/// Cases per batch (one dispatch, then the CPU verdicts).
-const BATCH: usize = 1 << 16;
-
-pub fn run(a: CheckArgs) -> Result<u8, Failure> {
+pub fn run(a: CheckArgs) -> Result<u8, Error> {
     let program = load_program(&a.shader)?;
-    let user_shader = !a.shader.shaders.is_empty();
-    let kernels: Vec<Kernel> = if a.kernels.is_empty() {
-        // With a user's file, the kernels it defines; with the shipped library, all of them.
-        registry()
-            .into_iter()
-            .filter(|k| !user_shader || program.function(k.name).is_some())
-            .collect()
-    } else {
-        let mut v = Vec::new();
-        for n in &a.kernels {
-            v.push(find(n).ok_or_else(|| {
-                let names: Vec<&str> = registry().iter().map(|k| k.name).collect();
-                Failure::usage(format!("no kernel {n:?}; kernels: {}", names.join(", ")))
-            })?);
-        }
-        v
-    };
-    if kernels.is_empty() {
-        let names: Vec<String> = registry().iter().map(|k| k.signature()).collect();
-        return Err(Failure::usage(format!(
-            "the shader defines none of pbrcheck's kernels:\n  {}",
-            names.join("\n  ")
-        )));
-    }
+    let with_report = a.report.is_some();
+    let check = Check::new(&program)?
+        .kernels(&a.kernels)?
+        .cases(a.cases)
+        .seed(a.seed)
+        .bakes(!a.no_bakes)
+        .studies(
+            with_report && !a.no_lights_cost,
+            with_report && !a.no_ibl_cost,
+        )
+        .command(std::env::args().collect::<Vec<_>>().join(" "));
     let gpu = open_gpu(&a.gpu)?;
     let adapter = gpu.report();
     eprintln!(
         "adapter: {} ({}, {})",
         adapter.name, adapter.driver, adapter.driver_info
     );
-    let catalog = cases::catalog();
-    let mut all = Vec::new();
-    for k in kernels {
-        let exact = k.approximates.and_then(find);
-        let mut stats = KernelStats::new(k.name, k.signature(), k.domain.describe, k.budget);
-        let p = prepare(k, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
-        let total = catalog.len() + a.cases;
-        let bar = ProgressBar::new(total as u64);
-        bar.set_style(
-            ProgressStyle::with_template(
-                "{prefix:>24} [{bar:30}] {pos}/{len} cases {per_sec} eta {eta}",
-            )
-            .unwrap()
-            .progress_chars("=> "),
-        );
-        bar.set_prefix(p.kernel.name);
-        run_batch(&p, &program, &gpu, &catalog, &mut stats).map_err(Failure::usage)?;
-        bar.inc(catalog.len() as u64);
-        let mut done = 0;
-        let mut seed = a.seed;
-        while done < a.cases {
-            let n = BATCH.min(a.cases - done);
-            let batch = cases::sample(n, seed);
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            run_batch(&p, &program, &gpu, &batch, &mut stats).map_err(Failure::usage)?;
-            done += n;
-            bar.inc(n as u64);
+    let mut bar: Option<ProgressBar> = None;
+    let spinner = ProgressBar::hidden();
+    let result = check.run_with(&gpu, &mut |p| match p {
+        Progress::Kernel { name, cases } => {
+            let b = ProgressBar::new(cases as u64);
+            b.set_style(
+                ProgressStyle::with_template(
+                    "{prefix:>24} [{bar:30}] {pos}/{len} cases {per_sec} eta {eta}",
+                )
+                .expect("a valid template")
+                .progress_chars("=> "),
+            );
+            b.set_prefix(name.to_string());
+            bar = Some(b);
         }
-        bar.finish_and_clear();
-        stats.finish();
-        if let Some(e) = exact {
-            stats.approximation = Some(approximation_cost(
-                &p.kernel,
-                &e,
-                &cases::sample(100_000, a.seed),
-            ));
-        }
-        eprintln!("{}", report::table_row(&stats));
-        all.push(stats);
-    }
-    println!("{}", report::table(&all));
-    // The bakes, GPU against CPU, on the furnace, the sun and a real map (small: 32 px faces, 5
-    // levels, 64 samples; the check is texel by texel, so size adds nothing but time).
-    let mut bakes = Vec::new();
-    if a.kernels.is_empty() && !a.no_bakes && program.function("prefiltered_radiance").is_some() {
-        for name in ["white", "sun", "courtyard"] {
-            let env = harness::environment::load(name, 32).map_err(Failure::usage)?;
-            let mut checked =
-                harness::bake::check_prefilter(&gpu, &program, name, &env.cube, 5, 64)
-                    .map_err(|e| Failure::usage(e.0))?;
-            if program.function("sh9_projection").is_some() {
-                checked.push(
-                    harness::bake::check_sh9(&gpu, &program, name, &env.cube)
-                        .map_err(|e| Failure::usage(e.0))?,
-                );
+        Progress::Cases(n) => {
+            if let Some(b) = &bar {
+                b.inc(n as u64);
             }
-            for b in &checked {
-                eprintln!(
-                    "bake {} {:<10} {}: {} values, {} outside the bound, worst {:.2e} of it  {}",
-                    b.function,
-                    b.environment,
-                    b.part,
-                    b.values,
-                    b.outside,
-                    b.worst_ratio,
-                    if b.pass() { "PASS" } else { "FAIL" }
-                );
-            }
-            bakes.extend(checked);
         }
-    }
+        Progress::KernelDone(stats) => {
+            if let Some(b) = bar.take() {
+                b.finish_and_clear();
+            }
+            eprintln!("{}", report::table_row(stats));
+        }
+        Progress::Bake(b) => eprintln!(
+            "bake {} {:<10} {}: {} values, {} outside the bound, worst {:.2e} of it  {}",
+            b.function,
+            b.environment,
+            b.part,
+            b.values,
+            b.outside,
+            b.worst_ratio,
+            if b.pass() { "PASS" } else { "FAIL" }
+        ),
+        Progress::Study(what) => {
+            if spinner.is_hidden() {
+                spinner.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+            }
+            spinner.set_message(format!("what accuracy costs: {what}"));
+        }
+    });
+    spinner.finish_and_clear();
+    let report = result?;
+    println!("{}", report::table(&report.kernels));
     if let Some(dir) = &a.report {
-        let cmd = std::env::args().collect::<Vec<_>>().join(" ");
-        // What the light approximations cost, when the program has them (smaller than `pbrcheck
-        // bench lights`: 200 cases per shape, 4096-sample truth, 12 × 8 heat maps).
-        let has_lights = harness::approximation::METHODS
-            .iter()
-            .all(|m| program.function(m.kernel).is_some());
-        let lights = if has_lights && !a.no_lights_cost {
-            let c = with_spinner("what accuracy costs: ", |progress| {
-                harness::approximation::lights_cost(&gpu, &program, 200, 4096, (12, 8), progress)
-            })
-            .map_err(Failure::usage)?;
-            Some(c)
-        } else {
-            None
-        };
-        // What image based lighting costs (smaller than `pbrcheck bench ibl`: 32 px faces,
-        // 1024-sample truth, 8 × 6 cells of one case each, 50 LD probes, 500 DFG points).
-        let ibl = if !a.no_ibl_cost && program.function("prefiltered_radiance").is_some() {
-            let settings = harness::ibl_cost::IblSettings {
-                face_width: 32,
-                levels: 5,
-                truth_samples: 1024,
-                cells: (8, 6),
-                cases_per_cell: 1,
-                ld_probes: 50,
-                dfg_points: 500,
-                ..Default::default()
-            };
-            let c = with_spinner("what accuracy costs: ", |progress| {
-                harness::ibl_cost::ibl_cost(&gpu, &program, &settings, progress)
-            })
-            .map_err(Failure::usage)?;
-            Some(c)
-        } else {
-            None
-        };
-        let extras = report::Extras {
-            bakes: &bakes,
-            lights: lights.as_ref(),
-            ibl: ibl.as_ref(),
-        };
-        report::write_check_report(dir, &all, &adapter, &cmd, a.seed, &extras).map_err(|e| {
-            Failure {
-                code: EXIT_FAIL,
-                message: format!("{}: cannot write the report: {e}", dir.display()),
-            }
-        })?;
+        report.write(dir)?;
         eprintln!("report: {}", dir.join("index.html").display());
     }
-    Ok(
-        if all.iter().all(|s| s.pass()) && bakes.iter().all(|b| b.pass()) {
-            0
-        } else {
-            EXIT_FAIL
-        },
-    )
+    Ok(if report.passed() { 0 } else { EXIT_FAIL })
 }

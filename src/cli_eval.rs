@@ -1,12 +1,13 @@
 //! `pbrcheck eval`: one kernel on the inputs of a CSV file.
 
-use crate::{load_program, open_gpu, Failure, GpuArgs, ShaderArgs};
-use cpu_ref::Envelope;
+use crate::{load_program, open_gpu, GpuArgs, ShaderArgs};
 use harness::check::{
     interpret_with, prepare, reference_value, reflect, VULKAN_MINIMUM_FILTER_PRECISION,
 };
 use harness::kernel::{find, registry};
+use harness::Error;
 use std::path::PathBuf;
+use wgsl_cpu::Envelope;
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum Backend {
@@ -40,16 +41,16 @@ pub struct EvalArgs {
 }
 
 /// Parse IN.csv into rows of arguments in the kernel's parameter order.
-pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, Failure> {
+pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, Error> {
     let p = path.display();
     let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::usage(format!("{p}: cannot read: {e}")))?;
+        .map_err(|e| Error::input(format!("{p}: cannot read: {e}")))?;
     let mut lines = text
         .lines()
         .enumerate()
         .filter(|(_, l)| !l.trim().is_empty());
     let Some((_, header)) = lines.next() else {
-        return Err(Failure::usage(format!(
+        return Err(Error::input(format!(
             "{p}: empty file; the header must name {}",
             columns.join(",")
         )));
@@ -57,7 +58,7 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
     let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
     for n in &names {
         if !columns.iter().any(|c| c == n) {
-            return Err(Failure::usage(format!(
+            return Err(Error::input(format!(
                 "{p}:1: unknown column {n:?}; the kernel's parameters are {}",
                 columns.join(",")
             )));
@@ -68,7 +69,7 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
         match names.iter().position(|n| n == c) {
             Some(i) => order.push(i),
             None => {
-                return Err(Failure::usage(format!(
+                return Err(Error::input(format!(
                     "{p}:1: missing column {c:?}; the header must name {}",
                     columns.join(",")
                 )))
@@ -79,7 +80,7 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
     for (i, line) in lines {
         let cells: Vec<&str> = line.split(',').map(|s| s.trim()).collect();
         if cells.len() != names.len() {
-            return Err(Failure::usage(format!(
+            return Err(Error::input(format!(
                 "{p}:{}: {} values for {} columns",
                 i + 1,
                 cells.len(),
@@ -89,7 +90,7 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
         let mut row = Vec::with_capacity(columns.len());
         for &k in &order {
             let v: f32 = cells[k].parse().map_err(|_| {
-                Failure::usage(format!(
+                Error::input(format!(
                     "{p}:{}: column {}: {:?} is not a number",
                     i + 1,
                     names[k],
@@ -103,10 +104,10 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
     Ok(rows)
 }
 
-pub fn run(a: EvalArgs) -> Result<u8, Failure> {
+pub fn run(a: EvalArgs) -> Result<u8, Error> {
     let kernel = find(&a.kernel).ok_or_else(|| {
         let names: Vec<&str> = registry().iter().map(|k| k.name).collect();
-        Failure::usage(format!(
+        Error::input(format!(
             "no kernel {:?}; kernels: {}",
             a.kernel,
             names.join(", ")
@@ -132,7 +133,7 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
         Backend::Gpu => {
             let program = load_program(&a.shader)?;
             let gpu = open_gpu(&a.gpu)?;
-            let p = prepare(kernel, &program, &gpu).map_err(|e| Failure::usage(e.0))?;
+            let p = prepare(kernel, &program, &gpu)?;
             let out = p.run_gpu(&gpu, &flat, n);
             for (i, c) in cells.iter_mut().enumerate() {
                 c.extend(out[i * w..(i + 1) * w].iter().map(|x| format!("{x:e}")));
@@ -140,18 +141,16 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
         }
         Backend::Cpu => {
             let program = load_program(&a.shader)?;
-            let r = reflect(&kernel, &program).map_err(|e| Failure::usage(e.0))?;
+            let r = reflect(&kernel, &program)?;
             // A sampling kernel's texture, filtered with Vulkan's minimum precision: no adapter
             // is asked, so the envelope allows any conforming one.
-            let textures = kernel.textures().map_err(Failure::usage)?;
+            let textures = kernel.textures()?;
             let resources = textures
                 .as_ref()
                 .map(|t| t.resources(VULKAN_MINIMUM_FILTER_PRECISION));
             let res = resources.as_ref();
-            let point =
-                interpret_with::<f32>(&program, &r, &flat, n, res).map_err(Failure::usage)?;
-            let env =
-                interpret_with::<Envelope>(&program, &r, &flat, n, res).map_err(Failure::usage)?;
+            let point = interpret_with::<f32>(&program, &r, &flat, n, res)?;
+            let env = interpret_with::<Envelope>(&program, &r, &flat, n, res)?;
             for s in &outs {
                 header.push(format!("lo{}", &s[3..]));
                 header.push(format!("hi{}", &s[3..]));
@@ -165,7 +164,7 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
             }
         }
         Backend::Ref => {
-            let textures = kernel.textures().map_err(Failure::usage)?;
+            let textures = kernel.textures()?;
             // the twin reads the textures' values, not their filtering precision
             let resources = textures.as_ref().map(|t| t.resources((0, 0)));
             for (i, c) in cells.iter_mut().enumerate() {
@@ -188,9 +187,9 @@ pub fn run(a: EvalArgs) -> Result<u8, Failure> {
                 .unwrap_or(std::path::Path::new("."));
             let name = path
                 .file_name()
-                .ok_or_else(|| Failure::usage(format!("{}: not a file name", path.display())))?;
+                .ok_or_else(|| Error::input(format!("{}: not a file name", path.display())))?;
             harness::report::write_atomic(dir, &name.to_string_lossy(), text.as_bytes())
-                .map_err(|e| Failure::usage(format!("{}: cannot write: {e}", path.display())))?;
+                .map_err(|e| Error::input(format!("{}: cannot write: {e}", path.display())))?;
         }
         None => print!("{text}"),
     }

@@ -7,13 +7,13 @@ mod cli_check;
 mod cli_eval;
 
 use clap::{Parser, Subcommand};
+use harness::Error;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-/// Exit codes (DESIGN.md, "Outputs").
+/// Exit codes (docs/DESIGN.md, "Outputs"): 1 when a check fails; an error's own otherwise
+/// (`harness::Error::exit_code`: 2 for bad input, 3 for no GPU).
 pub const EXIT_FAIL: u8 = 1;
-pub const EXIT_USAGE: u8 = 2;
-pub const EXIT_NO_GPU: u8 = 3;
 
 #[derive(Parser)]
 #[command(
@@ -145,15 +145,15 @@ fn main() -> ExitCode {
     match r {
         Ok(code) => ExitCode::from(code),
         Err(e) => {
-            eprintln!("pbrcheck: {}", e.message);
-            ExitCode::from(e.code)
+            eprintln!("pbrcheck: {e}");
+            ExitCode::from(e.exit_code())
         }
     }
 }
 
-fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Result<u8, Failure> {
+fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Result<u8, Error> {
     if size < 2 || !(0.0..1.0).contains(&r_min) || samples < 16 {
-        return Err(Failure::usage(
+        return Err(Error::input(
             "--size must be at least 2, --r-min in [0, 1), --samples at least 16",
         ));
     }
@@ -188,10 +188,7 @@ fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Re
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or("ltc.csv");
-    harness::report::write_atomic(dir, name, csv.as_bytes()).map_err(|e| Failure {
-        code: EXIT_FAIL,
-        message: format!("{}: cannot write: {e}", out.display()),
-    })?;
+    harness::report::write_atomic(dir, name, csv.as_bytes()).map_err(|e| Error::output(out, e))?;
     let mut e = t.fit_error.clone();
     e.sort_by(|a, b| a.total_cmp(b));
     eprintln!(
@@ -201,21 +198,6 @@ fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Re
         e[e.len() - 1]
     );
     Ok(0)
-}
-
-/// An error that ends the run with an exit code.
-pub struct Failure {
-    pub code: u8,
-    pub message: String,
-}
-
-impl Failure {
-    pub fn usage(m: impl Into<String>) -> Self {
-        Failure {
-            code: EXIT_USAGE,
-            message: m.into(),
-        }
-    }
 }
 
 /// Run `work` with a spinner that shows what it reports, each message after `prefix`; the
@@ -228,21 +210,18 @@ pub fn with_spinner<T>(prefix: &str, work: impl FnOnce(&dyn Fn(&str)) -> T) -> T
     out
 }
 
-pub fn open_gpu(a: &GpuArgs) -> Result<harness::gpu::Gpu, Failure> {
-    harness::gpu::Gpu::open(a.adapter.as_deref()).map_err(|e| Failure {
-        code: EXIT_NO_GPU,
-        message: e.message,
-    })
+pub fn open_gpu(a: &GpuArgs) -> Result<harness::gpu::Gpu, Error> {
+    harness::gpu::Gpu::open(a.adapter.as_deref())
 }
 
 /// The program to check: the user's files, or the shipped library.
-pub fn load_program(s: &ShaderArgs) -> Result<harness::shader::Program, Failure> {
+pub fn load_program(s: &ShaderArgs) -> Result<harness::shader::Program, Error> {
     let source = if s.shaders.is_empty() {
         harness::shader::Source::shipped()
     } else {
-        harness::shader::Source::from_files(&s.shaders).map_err(Failure::usage)?
+        harness::shader::Source::from_files(&s.shaders)?
     };
-    harness::shader::Program::compile(source).map_err(|e| Failure::usage(e.message))
+    harness::shader::Program::compile(source)
 }
 
 #[cfg(test)]

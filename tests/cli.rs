@@ -54,8 +54,8 @@ fn check_passes_and_writes_a_report() {
         index.contains("What accuracy costs: area lights")
             && index.contains("What accuracy costs: image based lighting")
             && index.matches("<svg").count()
-                == harness::approximation::METHODS.len()
-                    + 2 * harness::ibl_cost::ENVIRONMENTS.len()
+                == harness::study::lights::METHODS.len()
+                    + 2 * harness::study::ibl::ENVIRONMENTS.len()
     );
     // The worst case's CSV reproduces with eval.
     let csv = dir.join("worst-D_GGX_Lagrange.csv");
@@ -176,7 +176,7 @@ fn bench_lights_measures_every_method_and_rejects_bad_sizes() {
     assert!(rows.iter().all(|r| r["mean_rel_error"].as_f64().is_some()));
     assert_eq!(
         j["lights"]["heat_maps"].as_array().unwrap().len(),
-        harness::approximation::METHODS.len()
+        harness::study::lights::METHODS.len()
     );
     let (code, _, err) = pbrcheck(&["bench", "lights", "--samples", "1"]);
     assert_eq!(code, 2, "{err}");
@@ -290,7 +290,7 @@ fn bench_ibl_measures_every_environment_and_method() {
     ]);
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();
-    let envs = harness::ibl_cost::ENVIRONMENTS.len();
+    let envs = harness::study::ibl::ENVIRONMENTS.len();
     // four methods per environment: the split sum on the mirror and the dominant direction, and
     // the SH diffuse for Lambert and Burley
     let rows = j["ibl"]["split_sum"].as_array().unwrap();

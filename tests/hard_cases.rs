@@ -3,9 +3,10 @@
 mod common;
 
 use harness::cases::{catalog, Phys};
-use harness::check::{check_cases, mutated_library};
+use harness::check::check_cases;
 use harness::kernel::{find, registry, Domain, Kernel, D_GGX_PLAIN_FLOOR};
 use harness::report::failed_verdicts;
+use harness::shader::mutated_library;
 use std::f64::consts::{FRAC_PI_2, PI};
 
 fn everywhere(mut k: Kernel) -> Kernel {

@@ -7,15 +7,11 @@
 
 mod common;
 
-use cpu_ref::cubemap::{
-    equirect_direction, face_coordinates, face_direction, normalize, Cubemap, Level,
-};
 use cpu_ref::ibl::irradiance_sh9;
 use cpu_ref::ibl_bake::{prefiltered_radiance, prefiltered_radiance_error_bound, project_sh9};
 use cpu_ref::truth::albedo::{burley_albedo, specular_albedo};
 use cpu_ref::truth::environment::{specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::sampling::{sample_sphere, Rng};
-use cpu_ref::{Envelope, Real, Vec3};
 use harness::bake::{cached, level_roughness, prefilter_gpu, DfgAxis, DfgTable, Hash};
 use harness::environment::load;
 use harness::shader::{Program, Source, SHIPPED};
@@ -24,6 +20,10 @@ use std::cmp::Ordering;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
+use wgsl_cpu::texture::cubemap::{
+    equirect_direction, face_coordinates, face_direction, normalize, Cubemap, Level,
+};
+use wgsl_cpu::{Envelope, Real, Vec3};
 
 /// f32's unit roundoff.
 const U: f64 = f32::EPSILON as f64 / 2.0;
@@ -45,7 +45,7 @@ fn mutated(file: &str, edits: &[(&str, &str)]) -> Program {
         }
         source.push(*path, &text);
     }
-    Program::compile(source).unwrap_or_else(|e| panic!("the mutant compiles: {}", e.message))
+    Program::compile(source).unwrap_or_else(|e| panic!("the mutant compiles: {e}"))
 }
 
 /// A direction uniform on the sphere.
@@ -524,10 +524,11 @@ fn the_split_sum_passes_the_white_furnace() {
 /// times E/π = 1 from the white map's SH (c0 = √(4π), `sh9_of_a_constant_environment_gives_pi_l`).
 #[test]
 fn the_run_time_split_sum_is_finite_and_inside_its_envelope_at_the_hard_cases() {
-    use cpu_ref::texture2d::Texture2d;
-    use harness::check::{compile_wrapper, interpret_with};
-    use harness::interp::Resources;
-    use harness::texture::Bound;
+    use harness::check::interpret_with;
+    use harness::gpu::texture::Bound;
+    use harness::gpu::wrapper::compile_wrapper;
+    use wgsl_cpu::interp::Resources;
+    use wgsl_cpu::texture::texture2d::Texture2d;
     let gpu = common::gpu();
     let p = common::shipped();
     let table = table().texture();
@@ -702,7 +703,7 @@ fn sh9_irradiance_of_a_band_limited_environment_is_exact() {
     for &n in normals.iter().take(4) {
         let nv = Vec3::new(n[0], n[1], n[2]);
         let t1 = cpu_ref::sampling::orthonormal_tangent(nv);
-        let t2 = cpu_ref::vec3::cross(nv, t1);
+        let t2 = wgsl_cpu::vec3::cross(nv, t1);
         let q = cpu_ref::truth::quadrature::integrate_unit_square(24, |mu, w| {
             let (s, phi) = ((1.0 - mu * mu).sqrt(), 2.0 * PI * w);
             let l = (t1.scale(s * phi.cos()) + t2.scale(s * phi.sin()) + nv.scale(mu)).to_array();
@@ -746,7 +747,8 @@ fn expect_error(path: &Path, what: &str) {
     let spec = path.to_str().unwrap();
     match load(spec, 8) {
         Ok(_) => panic!("{spec} loaded"),
-        Err(message) => {
+        Err(e) => {
+            let message = e.to_string();
             assert!(message.contains(spec), "{message:?} does not name {spec}");
             assert!(message.contains(what), "{message:?} does not say {what:?}");
         }
@@ -1014,7 +1016,7 @@ fn the_sh9_midpoint_rule_converges_as_the_square_of_the_texel() {
 /// top +y: the picture is not mirrored.
 #[test]
 fn the_skybox_shows_each_face_where_the_camera_looks() {
-    use harness::skybox::{draw_skybox, Camera};
+    use harness::bake::skybox::{draw_skybox, Camera};
     let w = 8;
     let colour = |f: usize| [f as f32 + 1.0, 10.0 * (f as f32 + 1.0), 0.5];
     let level = Level {

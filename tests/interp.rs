@@ -1,9 +1,9 @@
 //! The interpreter on constructs beyond the shipped shaders: loops, branches, ambiguous branches,
 //! and a clear error for what it does not support.
 
-use cpu_ref::{Envelope, Interval};
 use harness::check::interpret;
 use harness::shader::{Program, Source};
+use wgsl_cpu::{Envelope, Interval};
 
 fn program(src: &str) -> Program {
     let mut s = Source::new();
@@ -76,7 +76,7 @@ fn unsupported_constructs_name_themselves_and_their_line() {
         }",
     );
     let r = p.reflect("pick").unwrap();
-    let e = interpret::<f64>(&p, &r, &[0.0], 1).unwrap_err();
+    let e = interpret::<f64>(&p, &r, &[0.0], 1).unwrap_err().to_string();
     assert!(e.contains("switch"), "{e}");
     assert!(e.contains("test.wgsl:2:"), "{e}");
 }

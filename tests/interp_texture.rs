@@ -6,15 +6,16 @@
 
 mod common;
 
-use cpu_ref::cubemap::{face_direction, normalize, Cubemap};
 use cpu_ref::ibl_bake::{prefiltered_radiance, prefiltered_radiance_error_bound};
 use cpu_ref::truth::sampling::Rng;
-use cpu_ref::{Envelope, Interval};
 use harness::bake::level_roughness;
-use harness::check::{compile_wrapper, interpret, interpret_with};
-use harness::interp::Resources;
+use harness::check::{interpret, interpret_with};
+use harness::gpu::texture::Bound;
+use harness::gpu::wrapper::compile_wrapper;
 use harness::shader::{Program, Source};
-use harness::texture::Bound;
+use wgsl_cpu::interp::Resources;
+use wgsl_cpu::texture::cubemap::{face_direction, normalize, Cubemap};
+use wgsl_cpu::{Envelope, Interval};
 
 /// The bake's sample count and level count (as tests/ibl.rs bakes a small environment).
 const SAMPLES: u32 = 16;
@@ -107,7 +108,9 @@ fn f64_interpretation_of_prefiltered_radiance_is_its_twin() {
     eprintln!("tight interval of prefiltered_radiance: widest relative width {widest:.2e}");
     assert!(widest < 1e-4, "{widest}");
     // Without the resources the texture argument has nothing bound: a clear error with the line.
-    let e = interpret::<f64>(p, &r, &args[..5], 1).unwrap_err();
+    let e = interpret::<f64>(p, &r, &args[..5], 1)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("nothing bound"), "{e}");
     assert!(e.contains("ibl_bake.wgsl:"), "{e}");
 }
@@ -343,7 +346,7 @@ fn box_enclosure_holds_every_lookup_inside_the_box() {
     // every point of the box (and so does the envelope). Boxes are centred at face seams, cube corners and at random, of
     // half-widths from 1e-6 (inside one cell) through a texel to 0.3 (many cells, several faces,
     // beyond MAX_CELLS), with lod intervals inside a level, across levels and past the chain.
-    use harness::interp::{Filter, Interp, Val};
+    use wgsl_cpu::interp::{Filter, Interp, Val};
     let cube = courtyard();
     let p = program(FETCH);
     let h = p.function("fetch").unwrap();
@@ -474,7 +477,9 @@ fn other_texture_operations_are_unsupported_and_say_where() {
     let r = p.reflect("graded").unwrap();
     let cube = courtyard();
     let res = Resources::cube(&cube, (8, 4));
-    let e = interpret_with::<Envelope>(&p, &r, &[0.0, 0.0, 1.0], 1, Some(&res)).unwrap_err();
+    let e = interpret_with::<Envelope>(&p, &r, &[0.0, 0.0, 1.0], 1, Some(&res))
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("Gradient"), "{e}");
     assert!(e.contains("fetch.wgsl:3:"), "{e}");
 }
@@ -491,7 +496,7 @@ fn dims2d(table: texture_2d<f32>, x: f32) -> vec3<f32> {
 
 #[test]
 fn envelope_of_a_table_fetch_contains_the_gpu_at_centres_edges_and_beyond() {
-    use cpu_ref::texture2d::Texture2d;
+    use wgsl_cpu::texture::texture2d::Texture2d;
     let gpu = common::gpu();
     let bits = precision();
     // A non-square table with steps of 1000× between neighbours, and its fetch at texel centres,

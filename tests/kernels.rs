@@ -1,25 +1,29 @@
-//! Every kernel passes every verdict over proptest-generated roughness, IoR, metal f0, angles,
-//! materials and light geometry (distance, size, orientation, partly below the horizon). One proptest case is one batch of up to 4096 parameter sets run in one dispatch;
+//! Every kernel of the registry passes every verdict over proptest-generated roughness, IoR,
+//! metal f0, angles, materials and light geometry (distance, size, orientation, partly below the
+//! horizon). One proptest case is one batch of up to 4096 parameter sets run in one dispatch;
 //! shrinking removes sets until one failing set is left. 120 batches average 246k cases per kernel
-//! (at least 10⁵ is asserted).
+//! (at least 10⁵ is asserted). One test walks the registry and names every kernel that fails.
 
 mod common;
 
 use harness::cases::batch;
-use harness::check::{prepare, run_batch};
-use harness::kernel::find;
+use harness::check::{prepare, run_batch, KernelStats};
+use harness::kernel::{find, Kernel};
 use harness::report::failed_verdicts;
-use harness::verdict::KernelStats;
+use harness::KernelCheck;
 use proptest::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 const BATCH: usize = 4096;
 const MIN_CASES: usize = 100_000;
 
-fn check_kernel(name: &str) {
+/// One kernel over 120 proptest batches: the cases that ran, or why it failed.
+fn check_kernel(kernel: Kernel) -> Result<usize, String> {
+    let name = kernel.name;
     let gpu = common::gpu();
     let program = common::shipped();
-    let p = prepare(find(name).unwrap(), program, gpu).unwrap();
+    let check =
+        std::cell::RefCell::new(KernelCheck::new(kernel, program, gpu).map_err(|e| e.to_string())?);
     let ran = AtomicUsize::new(0);
     // A fixed seed (PROPTEST_RNG_SEED overrides it), so that a CI run tests the cases the last
     // run tested; the main job (`pbrcheck check`, 10⁷ cases per kernel) is where new cases come from.
@@ -43,12 +47,14 @@ fn check_kernel(name: &str) {
         ..config
     });
     let result = runner.run(&batch(BATCH), |cases| {
-        let mut stats = KernelStats::default();
-        let verdicts = run_batch(&p, program, gpu, &cases, &mut stats).unwrap();
+        let mut check = check.borrow_mut();
+        // each batch judged on its own: the kept worst case is this batch's
+        check.stats = KernelStats::default();
+        let verdicts = check.batch(gpu, &cases).unwrap();
         ran.fetch_add(verdicts.len(), Ordering::Relaxed);
-        if let Some(w) = stats.worst.as_ref().filter(|w| !w.verdict.pass()) {
+        if let Some(w) = check.stats.worst.as_ref().filter(|w| !w.verdict.pass()) {
             return Err(TestCaseError::fail(format!(
-                "{name}: args {:?}, gpu {:?}, envelope {:?}, reference {:?}: {}",
+                "args {:?}, gpu {:?}, envelope {:?}, reference {:?}: {}",
                 w.args,
                 w.gpu,
                 w.envelope,
@@ -58,90 +64,30 @@ fn check_kernel(name: &str) {
         }
         Ok(())
     });
-    if let Err(e) = result {
-        panic!("{e}");
-    }
+    result.map_err(|e| format!("{name}: {e}"))?;
     let n = ran.load(Ordering::Relaxed);
-    // Cases outside a kernel's documented domain are not run, so count what did run.
-    assert!(n >= MIN_CASES, "{name}: only {n} cases ran");
-}
-
-macro_rules! kernel_tests {
-    ($($t:ident: $k:expr,)*) => {$(
-        #[test]
-        fn $t() {
-            check_kernel($k);
-        }
-    )*};
-}
-
-kernel_tests! {
-    d_ggx: "D_GGX",
-    d_ggx_lagrange: "D_GGX_Lagrange",
-    v_smith_ggx_correlated: "V_SmithGGXCorrelated",
-    v_smith_ggx_correlated_fast: "V_SmithGGXCorrelatedFast",
-    f_schlick: "F_Schlick",
-    f_schlick_pow: "F_Schlick_pow",
-    fd_lambert: "Fd_Lambert",
-    fd_burley: "Fd_Burley",
-    f0_from_reflectance: "f0_from_reflectance",
-    f0_from_ior: "f0_from_ior",
-    f90_micro_occlusion: "f90_micro_occlusion",
-    brdf_standard: "brdf_standard",
-    point_light_intensity: "point_light_intensity",
-    spot_light_intensity: "spot_light_intensity",
-    smooth_distance_att: "smooth_distance_att",
-    get_distance_att: "get_distance_att",
-    get_angle_att: "get_angle_att",
-    point_light: "point_light",
-    spot_light: "spot_light",
-    directional_light: "directional_light",
-    punctual_lights: "punctual_lights",
-    sphere_light_luminance: "sphere_light_luminance",
-    disk_light_luminance: "disk_light_luminance",
-    rectangle_light_luminance: "rectangle_light_luminance",
-    tube_light_luminance: "tube_light_luminance",
-    tube_light_illuminance: "tube_light_illuminance",
-    illuminance_sphere_or_disk: "illuminance_sphere_or_disk",
-    sphere_light_illuminance: "sphere_light_illuminance",
-    disk_light_illuminance: "disk_light_illuminance",
-    rectangle_solid_angle: "rectangle_solid_angle",
-    rectangle_light_illuminance: "rectangle_light_illuminance",
-    rectangle_light_illuminance_exact: "rectangle_light_illuminance_exact",
-    ltc_rectangle: "ltc_rectangle",
-    sphere_light_specular: "sphere_light_specular",
-    sphere_light_specular_dominant: "sphere_light_specular_dominant",
-    disk_light_specular: "disk_light_specular",
-    rectangle_light_specular: "rectangle_light_specular",
-    tube_light_specular: "tube_light_specular",
-    sphere_light_illuminance_mc: "sphere_light_illuminance_mc",
-    disk_light_illuminance_mc: "disk_light_illuminance_mc",
-    rectangle_light_illuminance_mc: "rectangle_light_illuminance_mc",
-    tube_light_illuminance_mc: "tube_light_illuminance_mc",
-    specular_dominant_direction: "specular_dominant_direction",
-    prefiltered_lod: "prefiltered_lod",
-    ibl_specular: "ibl_specular",
-    irradiance_sh9: "irradiance_sh9",
-    dfg_integrals: "dfg_integrals",
-    prefiltered_radiance: "prefiltered_radiance",
-    sh9_projection: "sh9_projection",
-    dfg_lookup: "dfg_lookup",
-    ibl_specular_radiance: "ibl_specular_radiance",
-    ibl_specular_radiance_mirror: "ibl_specular_radiance_mirror",
-    ibl_diffuse_radiance: "ibl_diffuse_radiance",
-    skybox_radiance: "skybox_radiance",
-}
-
-#[test]
-fn every_registered_kernel_has_a_test() {
-    let src = include_str!("kernels.rs");
-    for k in harness::kernel::registry() {
-        assert!(
-            src.contains(&format!("\"{}\"", k.name)),
-            "no proptest for {}",
-            k.name
-        );
+    // Cases outside a kernel's defined domain are not run, so count what did run.
+    if n < MIN_CASES {
+        return Err(format!("{name}: only {n} cases ran"));
     }
+    Ok(n)
+}
+
+/// Every kernel of the registry, each named where it fails.
+#[test]
+fn every_kernel_passes_every_verdict_on_proptest_cases() {
+    let kernels = harness::kernel::registry();
+    let failures: Vec<String> = kernels
+        .iter()
+        .filter_map(|&k| check_kernel(k).err())
+        .collect();
+    assert!(
+        failures.is_empty(),
+        "{} of {} kernels fail:\n{}",
+        failures.len(),
+        kernels.len(),
+        failures.join("\n")
+    );
 }
 
 /// The cases the statistics keep for the report carry their own results: each kept record's GPU
@@ -150,8 +96,9 @@ fn every_registered_kernel_has_a_test() {
 /// first is among those checked; the mutant (Fd_Burley given α) fills the kept failures.
 #[test]
 fn kept_cases_carry_their_own_results() {
-    use cpu_ref::{Envelope, Interval};
-    use harness::check::{arguments, interpret, mutated_library, CPU_CHUNK};
+    use harness::check::{arguments, interpret, CPU_CHUNK};
+    use harness::shader::mutated_library;
+    use wgsl_cpu::{Envelope, Interval};
     let gpu = common::gpu();
     let mutant = mutated_library(
         "brdf.wgsl",

@@ -1,15 +1,15 @@
-//! The lights' hard cases on the GPU (REFERENCE.md, "Hard cases"): the point inside and on a
+//! The lights' hard cases on the GPU (docs/REFERENCE.md, "Hard cases seen in real engines"): the point inside and on a
 //! sphere, lights wholly and partly below the horizon, a rectangle edge-on, zero size against the
 //! punctual light, tiny and huge distances, a spot on its axis and outside its cone. Finite,
 //! non-negative, inside the envelope, and continuous where the physics is.
 
 mod common;
 
-use cpu_ref::Envelope;
 use harness::cases::{LightPhys, Phys};
 use harness::check::{arguments, check_cases, cpu_side, prepare};
 use harness::kernel::{find, Domain, Kernel};
 use std::f64::consts::{FRAC_PI_2, PI};
+use wgsl_cpu::Envelope;
 
 /// GPU values and f32 envelopes of `kernel` on `cases`, component-major per case.
 fn evaluate(kernel: Kernel, cases: &[Phys]) -> (Vec<f32>, Vec<Envelope>) {
@@ -69,7 +69,7 @@ fn inside_a_sphere_light_every_direction_sees_it() {
         assert!(inside(e, *x));
         // π L rounded once, times L once: within 2 ULP of the f64 value
         assert!(
-            (*x as f64 - 7.0 * PI).abs() <= 2.0 * cpu_ref::real::ulp_f32(7.0 * PI),
+            (*x as f64 - 7.0 * PI).abs() <= 2.0 * wgsl_cpu::rounding::ulp_f32(7.0 * PI),
             "{x}"
         );
     }
@@ -206,7 +206,7 @@ fn small_lights_tend_to_the_punctual_light() {
     // I cos θ / (r² + d²), off by r²/d²; Lambert's rectangle converges to second order in its
     // size, so halving the size quarters the error (at least 3.5×, for the higher orders).
     use cpu_ref::area::*;
-    use cpu_ref::Vec3;
+    use wgsl_cpu::Vec3;
     let n = Vec3::new(0.0, 0.0, 1.0);
     let (d, theta) = (2.0f64, 0.6f64);
     let c = Vec3::new(theta.sin(), 0.0, theta.cos()).scale(d);
@@ -224,7 +224,7 @@ fn small_lights_tend_to_the_punctual_light() {
         assert!(rel <= r * r / (d * d) + 1e-15, "disk r {r}: {rel}");
     }
     let right = Vec3::new(0.0, 1.0, 0.0);
-    let up = cpu_ref::vec3::cross(-c.scale(1.0 / d), right);
+    let up = wgsl_cpu::vec3::cross(-c.scale(1.0 / d), right);
     let err = |s: f64| {
         let e = rectangle_light_illuminance_exact(n, c, right, up, s, s, i / (4.0 * s * s));
         (e - point).abs() / point
@@ -333,8 +333,8 @@ fn small_lights_specular_tends_to_the_point_lights() {
     // s/d, so halving s must at least about halve the error (1.6×, room for the second order).
     use cpu_ref::area::*;
     use cpu_ref::truth::lights::specular_lobe;
-    use cpu_ref::vec3::{cross, normalize};
-    use cpu_ref::Vec3;
+    use wgsl_cpu::vec3::{cross, normalize};
+    use wgsl_cpu::Vec3;
     let n = Vec3::new(0.0, 0.0, 1.0);
     let v = Vec3::new(0.5f64.sin(), 0.0, 0.5f64.cos());
     let (d, theta) = (2.0f64, 0.6f64);

@@ -4,9 +4,10 @@
 mod common;
 
 use harness::cases::{batch, catalog, sample};
-use harness::check::{check_cases, mutated_library, prepare, run_batch};
+use harness::check::KernelStats;
+use harness::check::{check_cases, prepare, run_batch};
 use harness::kernel::find;
-use harness::verdict::KernelStats;
+use harness::shader::mutated_library;
 use proptest::test_runner::{Config, TestError, TestRunner};
 
 /// Run `kernel` of the mutated library on the catalog and random cases; return its statistics.

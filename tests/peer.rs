@@ -1,4 +1,4 @@
-//! The peer comparison (harness::peer, glTF-IBL-Sampler) and its KTX2 reader. The default run
+//! The peer comparison (harness::study::peer, glTF-IBL-Sampler) and its KTX2 reader. The default run
 //! needs no peer: absence is reported cleanly and the reader round-trips hand-built files. The
 //! one test that runs the peer is `#[ignore]`d (it fails, never skips, without it):
 //! `PBRCHECK_PEER=/path/to/cli cargo test --release --test peer -- --ignored`. The measurement
@@ -6,14 +6,14 @@
 
 mod common;
 
-use cpu_ref::cubemap::{equirect_direction, face_coordinates, face_direction, normalize};
-use harness::peer;
+use harness::study::peer;
 use images::ktx2::{
     decode_ktx2, encode_ktx2, read_ktx2, Ktx2Level, Ktx2Texture, VK_FORMAT_R32G32B32A32_SFLOAT,
 };
 use images::Image;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
+use wgsl_cpu::texture::cubemap::{equirect_direction, face_coordinates, face_direction, normalize};
 
 /// The tests that read or set PBRCHECK_PEER take turns.
 static ENV: Mutex<()> = Mutex::new(());
@@ -35,7 +35,7 @@ fn a_missing_peer_is_reported_not_a_failure() {
         None => std::env::remove_var(peer::ENV_VAR),
     }
     assert_eq!(found, None);
-    let why = why.unwrap_err();
+    let why = why.unwrap_err().to_string();
     assert!(
         why.starts_with("peer not installed") && why.contains("/nonexistent/"),
         "{why}"

@@ -5,10 +5,10 @@
 //! sides, so it holds whichever side f64 takes). `check::cpu_side` relies on this to skip the
 //! interval where the f64 value already proves that the WGSL's mathematics overlaps it.
 
-use cpu_ref::{Interval, Real};
 use harness::cases::{catalog, sample};
 use harness::check::arguments;
 use harness::kernel::registry;
+use wgsl_cpu::{Interval, Real};
 
 #[test]
 fn the_f64_reference_lies_inside_the_interval_reference() {

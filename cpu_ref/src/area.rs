@@ -8,9 +8,9 @@
 use crate::brdf::{
     half_vector, D_GGX_Lagrange, F_Schlick, V_SmithGGXCorrelated, MIN_PERCEPTUAL_ROUGHNESS,
 };
-use crate::real::Real;
-use crate::vec3::{cross, dot, length, normalize, reflect, Vec3};
 use std::f64::consts::{FRAC_PI_2, PI};
+use wgsl_cpu::vec3::{cross, dot, length, normalize, reflect, Vec3};
+use wgsl_cpu::Real;
 
 /// Φ = L π A for a Lambertian emitter of area A.
 pub fn sphere_light_luminance<R: Real>(luminous_power: R, radius: R) -> R {
@@ -102,7 +102,7 @@ fn corners<R: Real>(c: Vec3<R>, right: Vec3<R>, up: Vec3<R>, hw: R, hh: R) -> [V
 }
 
 /// Whether the point sees the emitting side: ⟨right × up, −c⟩ > 0.
-fn facing<R: Real>(c: Vec3<R>, right: Vec3<R>, up: Vec3<R>) -> crate::Tri {
+fn facing<R: Real>(c: Vec3<R>, right: Vec3<R>, up: Vec3<R>) -> wgsl_cpu::Tri {
     dot(cross(right, up), c).lt(R::zero())
 }
 

@@ -7,10 +7,10 @@
 #![allow(clippy::too_many_arguments)]
 
 use crate::area::MAX_SIN_SIGMA_SQR;
-use crate::real::Real;
 use crate::sampling::{circle_point, orthonormal_tangent};
-use crate::vec3::{cross, dot, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{cross, dot, Vec3};
+use wgsl_cpu::Real;
 
 /// ⟨n·l⟩⁺ ⟨−m·l⟩⁺ / |p|², l = p/|p|: a point p of an emitter of outward normal m, per unit area
 /// and luminance (the second cosine is also the visibility of a convex emitter's own surface).

@@ -3,9 +3,9 @@
 //! the formulas rather than from the shader's arithmetic.
 #![allow(non_snake_case)]
 
-use crate::real::Real;
-use crate::vec3::{cross, dot, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{cross, dot, Vec3};
+use wgsl_cpu::Real;
 
 /// The perceptual-roughness floor of `brdf_standard` (shaders/common.wgsl says why).
 pub const MIN_PERCEPTUAL_ROUGHNESS: f64 = 0.045;

@@ -3,11 +3,11 @@
 
 #![allow(non_snake_case)]
 
-use crate::cubemap::Cubemap;
-use crate::real::Real;
-use crate::texture2d::Texture2d;
-use crate::vec3::{dot, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::texture::cubemap::Cubemap;
+use wgsl_cpu::texture::texture2d::Texture2d;
+use wgsl_cpu::vec3::{dot, Vec3};
+use wgsl_cpu::Real;
 
 /// Frostbite's dominant direction of the GGX lobe (listing 22): lerp(n, r, s (√s + α)), s = 1 − α.
 pub fn specular_dominant_direction<R: Real>(n: Vec3<R>, r: Vec3<R>, a: R) -> Vec3<R> {

@@ -5,12 +5,12 @@
 #![allow(non_snake_case)]
 
 use crate::brdf::{Fd_Burley, V_SmithGGXCorrelated, D_GGX};
-use crate::cubemap::{face_direction, normalize, texel_solid_angle, Cubemap};
 use crate::ibl::sh9_basis;
-use crate::real::Real;
 use crate::sampling::{circle_point, hammersley, orthonormal_tangent};
-use crate::vec3::{cross, dot, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::texture::cubemap::{face_direction, normalize, texel_solid_angle, Cubemap};
+use wgsl_cpu::vec3::{cross, dot, Vec3};
+use wgsl_cpu::Real;
 
 /// A GGX half vector for the point (ξ, y), and the weight of its azimuth. GGX's ⟨n·h⟩ has
 /// pdf D ⟨n·h⟩, whose cumulative distribution inverts to tan²θ = α² ξ / (1 − ξ) (Walter et al.

@@ -10,13 +10,13 @@
 
 use crate::area::rectangle_light_illuminance_exact;
 use crate::brdf::{V_SmithGGXCorrelated, D_GGX};
-use crate::real::Real;
 use crate::truth::albedo::specular_albedo;
 use crate::truth::sampling::{
     ggx_visible_pdf, sample_cosine, sample_ggx_visible, sample_sphere, Rng,
 };
-use crate::vec3::{cross, dot, normalize, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{cross, dot, normalize, Vec3};
+use wgsl_cpu::Real;
 
 type V = Vec3<f64>;
 

@@ -3,9 +3,9 @@
 #![allow(clippy::too_many_arguments)]
 
 use crate::brdf::brdf_standard;
-use crate::real::Real;
-use crate::vec3::{dot, normalize, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{dot, normalize, Vec3};
+use wgsl_cpu::Real;
 
 /// A point light radiates Φ evenly over 4π sr: I = Φ / 4π [cd].
 pub fn point_light_intensity<R: Real>(luminous_power: R) -> R {

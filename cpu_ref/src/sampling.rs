@@ -2,8 +2,8 @@
 //! shaders/sampling.wgsl. The maps are the shader's own (an estimate depends on where its points
 //! fall); what they mean is derived here.
 
-use crate::real::Real;
-use crate::vec3::Vec3;
+use wgsl_cpu::vec3::Vec3;
+use wgsl_cpu::Real;
 
 /// t1 ⟂ w with (t1, w × t1, w) right-handed and orthonormal (Duff et al. 2017, listing 3).
 pub fn orthonormal_tangent<R: Real>(w: Vec3<R>) -> Vec3<R> {

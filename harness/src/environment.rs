@@ -2,9 +2,10 @@
 //! or .pfm, or a vertical-cross .pfm light probe as Debevec's are), one of the real maps shipped
 //! in environments/, or a synthetic sky (the white furnace, black, a sun of 1e5 on a dim sky).
 
-use cpu_ref::cubemap::{equirect_coordinates, normalize, Cubemap, Rgb};
+use crate::{Error, Location};
 use images::Image;
 use std::path::Path;
+use wgsl_cpu::texture::cubemap::{equirect_coordinates, normalize, Cubemap, Rgb};
 
 /// The real maps pbrcheck ships (environments/README.md: CC0, Greg Zaal / Poly Haven), embedded.
 pub const SHIPPED: &[(&str, &[u8])] = &[
@@ -50,7 +51,7 @@ pub fn names() -> Vec<&'static str> {
 
 /// An environment by name (synthetic or shipped) or by path, as a cubemap of the given face
 /// width (for a file, 0 picks a quarter of an equirectangular map's width, or the cross's face).
-pub fn load(spec: &str, face_width: usize) -> Result<Environment, String> {
+pub fn load(spec: &str, face_width: usize) -> Result<Environment, Error> {
     let width = |w: usize| if face_width == 0 { w } else { face_width };
     if SYNTHETIC.contains(&spec) {
         let sun_cos = SUN_ANGULAR_RADIUS_DEGREES.to_radians().cos();
@@ -80,9 +81,7 @@ pub fn load(spec: &str, face_width: usize) -> Result<Environment, String> {
         }
         None => (images::read(Path::new(spec)), Path::new(spec).to_path_buf()),
     };
-    let (image, warnings) = image
-        .and_then(|i| images::sanitize(i, &path))
-        .map_err(|e| e.to_string())?;
+    let (image, warnings) = image.and_then(|i| images::sanitize(i, &path))?;
     let name = path
         .file_stem()
         .map(|s| s.to_string_lossy().into_owned())
@@ -94,11 +93,12 @@ pub fn load(spec: &str, face_width: usize) -> Result<Environment, String> {
         let w = width(image.width / 3);
         Cubemap::from_function(w, 4, |d| cross_lookup(&image, d))
     } else {
-        return Err(format!(
-            "{}: a {} x {} image is neither an equirectangular map (2:1) nor a vertical cross (3:4)",
-            path.display(),
-            image.width,
-            image.height
+        return Err(Error::at(
+            Location::file(&path),
+            format!(
+                "a {} x {} image is neither an equirectangular map (2:1) nor a vertical cross (3:4)",
+                image.width, image.height
+            ),
         ));
     };
     Ok(Environment {

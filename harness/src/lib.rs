@@ -1,19 +1,20 @@
-//! pbrcheck's machinery: the GPU device, shader sources and reflection, the kernel registry, the
-//! naga interpreter, batched dispatch, verdicts, cases and reports.
+//! pbrcheck's pipeline: cases, the kernel registry, the GPU, checks and their verdicts, the
+//! bakes, the accuracy-cost studies and the reports. WGSL's semantics on the CPU are the
+//! `wgsl_cpu` crate's; the reference is `cpu_ref`'s.
 
-pub mod approximation;
 pub mod bake;
 pub mod cases;
 pub mod check;
-pub mod dispatch;
+pub mod driver;
 pub mod environment;
+pub mod error;
 pub mod gpu;
-pub mod ibl_cost;
-pub mod interp;
 pub mod kernel;
-pub mod peer;
 pub mod report;
 pub mod shader;
-pub mod skybox;
-pub mod texture;
-pub mod verdict;
+pub mod study;
+
+pub use driver::{Check, KernelCheck, Progress, Report};
+pub use error::{Error, Location};
+pub use gpu::Gpu;
+pub use shader::{Program, Source};

@@ -11,11 +11,11 @@
 use super::lights::{specular_lobe, BrdfSampling, McEstimate, Strategy};
 use super::sampling::{frame, Rng};
 use crate::brdf::{half_vector, Fd_Burley, Fd_Lambert};
-use crate::cubemap::{
+use std::f64::consts::PI;
+use wgsl_cpu::texture::cubemap::{
     face_coordinates, face_direction, normalize, texel_solid_angle, Cubemap, Level,
 };
-use crate::vec3::{dot, Vec3};
-use std::f64::consts::PI;
+use wgsl_cpu::vec3::{dot, Vec3};
 
 type V = Vec3<f64>;
 

@@ -10,8 +10,8 @@ use super::sampling::{
     SphericalRectangle,
 };
 use crate::brdf::{half_vector, F_Schlick, V_SmithGGXCorrelated, D_GGX};
-use crate::vec3::{cross, dot, length, normalize, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{cross, dot, length, normalize, Vec3};
 
 type V = Vec3<f64>;
 

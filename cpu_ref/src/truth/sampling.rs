@@ -1,8 +1,8 @@
 //! Random numbers and the direction samplers the Monte Carlo ground truth draws from, each with
 //! its solid-angle density. The shading frame has n = +z; the shading point is the origin.
 
-use crate::vec3::{cross, dot, length, normalize, Vec3};
 use std::f64::consts::PI;
+use wgsl_cpu::vec3::{cross, dot, length, normalize, Vec3};
 
 type V = Vec3<f64>;
 

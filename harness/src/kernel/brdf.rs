@@ -1,13 +1,13 @@
 //! The kernels of shaders/brdf.wgsl.
 #![allow(non_snake_case)]
 
-use super::{cat, v3, Domain, Kernel, F, V};
+use super::entry::{cat, twin, v3, Domain, Kernel, F, V};
 use cpu_ref::brdf::*;
 
 const BRDF: &[&str] = &["common.wgsl", "brdf.wgsl"];
 
 const ABOVE_FLOOR: Domain = Domain {
-    contains: |p, _| p.perceptual_roughness >= MIN_PERCEPTUAL_ROUGHNESS,
+    contains: |s, _| s.phys().perceptual_roughness >= MIN_PERCEPTUAL_ROUGHNESS,
     describe: "r ≥ MIN_PERCEPTUAL_ROUGHNESS (0.045), as brdf_standard calls it",
 };
 
@@ -19,75 +19,75 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             files: BRDF,
             params: &[("NoH", F), ("a", F)],
             result: F,
-            args: |g| cat(&[&[g.NoH, g.a]]),
+            args: |s, _| cat(&[&[s.NoH(), s.a()]]),
             twin: twin!(|a| D_GGX(a[0], a[1])),
             domain: Domain {
-                contains: |p, _| p.perceptual_roughness >= D_GGX_PLAIN_FLOOR,
+                contains: |s, _| s.phys().perceptual_roughness >= D_GGX_PLAIN_FLOOR,
                 describe: "r ≥ 0.17783 (10^-0.75): below it 1 − ⟨n·h⟩² cancels at the peak (see D_GGX_Lagrange)",
             },
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "D_GGX_Lagrange",
             files: BRDF,
             params: &[("NoH", F), ("NxH", V), ("a", F)],
             result: F,
-            args: |g| cat(&[&[g.NoH], &g.NxH, &[g.a]]),
+            args: |s, _| cat(&[&[s.NoH()], &s.NxH(), &[s.a()]]),
             twin: twin!(|a| D_GGX_Lagrange(a[0], v3(a, 1), a[4])),
             domain: ABOVE_FLOOR,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "V_SmithGGXCorrelated",
             files: BRDF,
             params: &[("NoV", F), ("NoL", F), ("a", F)],
             result: F,
-            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.a]]),
+            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.a()]]),
             twin: twin!(|a| V_SmithGGXCorrelated(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "V_SmithGGXCorrelatedFast",
             files: BRDF,
             params: &[("NoV", F), ("NoL", F), ("a", F)],
             result: F,
-            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.a]]),
+            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.a()]]),
             twin: twin!(|a| V_SmithGGXCorrelatedFast(a[0], a[1], a[2])),
             domain: ABOVE_FLOOR,
             approximates: Some("V_SmithGGXCorrelated"),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "F_Schlick",
             files: BRDF,
             params: &[("f0", V), ("f90", F), ("u", F)],
             result: V,
-            args: |g| cat(&[&g.f0, &[g.f90, g.LoH]]),
+            args: |s, _| cat(&[&s.f0(), &[s.f90(), s.LoH()]]),
             twin: twin!(|a| F_Schlick(v3(a, 0), a[3], a[4])),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "F_Schlick_pow",
             files: BRDF,
             params: &[("f0", V), ("f90", F), ("u", F)],
             result: V,
-            args: |g| cat(&[&g.f0, &[g.f90, g.LoH]]),
+            args: |s, _| cat(&[&s.f0(), &[s.f90(), s.LoH()]]),
             twin: twin!(|a| F_Schlick_pow(v3(a, 0), a[3], a[4])),
             domain: Domain {
-                contains: |_, g| g.LoH < 1.0,
+                contains: |s, _| s.LoH() < 1.0,
                 describe: "u < 1: WGSL bounds pow(x, y) only for x > 0",
             },
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "Fd_Lambert",
             files: BRDF,
             params: &[],
             result: F,
-            args: |_| cat(&[]),
+            args: |_, _| cat(&[]),
             twin: twin!(|a| Fd_Lambert::<R>()),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "Fd_Burley",
@@ -99,40 +99,40 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 ("perceptual_roughness", F),
             ],
             result: F,
-            args: |g| cat(&[&[g.NoV_guarded, g.NoL, g.LoH, g.r]]),
+            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.LoH(), s.r()]]),
             twin: twin!(|a| Fd_Burley(a[0], a[1], a[2], a[3])),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "f0_from_reflectance",
             files: BRDF,
             params: &[("reflectance", F)],
             result: F,
-            args: |g| cat(&[&[g.reflectance]]),
+            args: |s, _| cat(&[&[s.reflectance()]]),
             twin: twin!(|a| f0_from_reflectance(a[0])),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "f0_from_ior",
             files: BRDF,
             params: &[("ior", F)],
             result: F,
-            args: |g| cat(&[&[g.ior]]),
+            args: |s, _| cat(&[&[s.ior()]]),
             twin: twin!(|a| f0_from_ior(a[0])),
             domain: Domain {
-                contains: |p, _| p.ior > 1.0,
+                contains: |s, _| s.phys().ior > 1.0,
                 describe: "ior > 1: at ior = 1 f0 is 0 and (ior − 1) has no relative precision",
             },
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "f90_micro_occlusion",
             files: BRDF,
             params: &[("f0", V)],
             result: F,
-            args: |g| cat(&[&g.f0]),
+            args: |s, _| cat(&[&s.f0()]),
             twin: twin!(|a| f90_micro_occlusion(v3(a, 0))),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "brdf_standard",
@@ -147,13 +147,13 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 ("reflectance", F),
             ],
             result: V,
-            args: |g| {
+            args: |s, _| {
                 cat(&[
-                    &g.n,
-                    &g.v,
-                    &g.l,
-                    &g.base_color,
-                    &[g.metallic, g.r, g.reflectance],
+                    &s.n(),
+                    &s.v(),
+                    &s.l(),
+                    &s.base_color(),
+                    &[s.metallic(), s.r(), s.reflectance()],
                 ])
             },
             twin: twin!(|a| brdf_standard(
@@ -165,7 +165,7 @@ pub fn brdf_kernels() -> Vec<Kernel> {
                 a[13],
                 a[14]
             )),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
     ]
 }

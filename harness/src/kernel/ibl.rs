@@ -1,36 +1,41 @@
-//! The kernels of shaders/ibl.wgsl and shaders/ibl_bake.wgsl.
+//! The kernels of shaders/ibl.wgsl, and what the IBL kernels share: the environment and table
+//! they are checked on.
+
 #![allow(non_snake_case)]
 
-use super::light_domains::U;
-use super::{cat, v3, Domain, Kernel, Sampled, SampledTwin, F, V};
-use crate::cases::Geometry;
-use cpu_ref::cubemap::Cubemap;
+use super::domains::U;
+use super::entry::{cat, twin, v3, Domain, Kernel, Sampled, SampledTwin, F, V};
+use crate::cases::Surface;
 use cpu_ref::ibl::*;
 use cpu_ref::ibl_bake::*;
-use cpu_ref::texture2d::Texture2d;
-use cpu_ref::Vec3;
 use std::sync::OnceLock;
+use wgsl_cpu::texture::cubemap::Cubemap;
+use wgsl_cpu::texture::texture2d::Texture2d;
+use wgsl_cpu::Vec3;
 
 const IBL: &[&str] = &["common.wgsl", "ibl.wgsl"];
-const IBL_BAKE: &[&str] = &["common.wgsl", "brdf.wgsl", "sampling.wgsl", "ibl_bake.wgsl"];
+pub(super) const IBL_BAKE: &[&str] =
+    &["common.wgsl", "brdf.wgsl", "sampling.wgsl", "ibl_bake.wgsl"];
 
 /// Hammersley points per texel in the checks (the same loop runs at the bake's 1024 or more).
 pub const DFG_CHECK_SAMPLES: f32 = 8.0;
 
 /// The mirror direction r = 2 ⟨n·v⟩ n − v, rounded once to f32 from f64.
-fn mirror(g: &Geometry) -> [f32; 3] {
-    let NoV = (0..3).map(|i| g.n[i] as f64 * g.v[i] as f64).sum::<f64>();
-    [0, 1, 2].map(|i| (2.0 * NoV * g.n[i] as f64 - g.v[i] as f64) as f32)
+fn mirror(s: &Surface) -> [f32; 3] {
+    let NoV = (0..3)
+        .map(|i| s.n()[i] as f64 * s.v()[i] as f64)
+        .sum::<f64>();
+    [0, 1, 2].map(|i| (2.0 * NoV * s.n()[i] as f64 - s.v()[i] as f64) as f32)
 }
 
-const VIEW_ABOVE: Domain = Domain {
-    contains: |_, g| g.NoV > 0.0,
+pub(super) const VIEW_ABOVE: Domain = Domain {
+    contains: |s, _| s.NoV() > 0.0,
     describe: "⟨n·v⟩ > 0",
 };
 
 /// The nine spherical-harmonic coefficients of the shipped courtyard map (a real sky, bright
 /// above and dark below), as f32: the irradiance kernel's environment.
-fn courtyard_sh9() -> &'static [f32; 27] {
+pub(super) fn courtyard_sh9() -> &'static [f32; 27] {
     static SH: OnceLock<[f32; 27]> = OnceLock::new();
     SH.get_or_init(|| {
         let env = crate::environment::load("courtyard", 32).expect("the shipped map decodes");
@@ -39,7 +44,7 @@ fn courtyard_sh9() -> &'static [f32; 27] {
     })
 }
 
-const SH9_PARAMS: [(&str, crate::shader::Ty); 10] = [
+pub(super) const SH9_PARAMS: [(&str, crate::shader::Ty); 10] = [
     ("n", V),
     ("c0", V),
     ("c1", V),
@@ -59,8 +64,8 @@ const SH9_PARAMS: [(&str, crate::shader::Ty); 10] = [
 /// width doubles it again: 280u / ⟨n·l⟩ ≤ 2⁻¹¹ needs ⟨n·l⟩ ≥ 280u · 2¹¹ ≈ 0.034. The lobe's
 /// normals spread by about α, so ⟨n·l⟩ ≳ max(⟨n·v⟩, α): the domain is max(⟨n·v⟩, α) ≥ 0.034.
 /// Outside it (grazing views of mirror-like surfaces) the envelope reaches 6e-4.
-const DFG_STABLE: Domain = Domain {
-    contains: |_, g| (g.NoV as f64).max(g.a as f64) >= 280.0 * U * 2048.0,
+pub(super) const DFG_STABLE: Domain = Domain {
+    contains: |s, _| (s.NoV() as f64).max(s.a() as f64) >= 280.0 * U * 2048.0,
     describe: "max(⟨n·v⟩, α) ≥ 280u·2¹¹ ≈ 0.034: not for grazing views of mirror-like surfaces, where ⟨n·l⟩ ≈ ⟨n·v⟩ is a difference of nearly equal terms",
 };
 
@@ -70,7 +75,7 @@ const DFG_STABLE: Domain = Domain {
 /// the difference between levels (or, in a table, between neighbouring texels), and a bake's is
 /// a few per cent (median 3.5% on the courtyard). Conformance and correctness are judged everywhere; `bake::check_prefilter` and
 /// `check_sh9` check the bakes against the tighter bound of the precision a device reports.
-const FILTERED: Domain = Domain {
+pub(super) const FILTERED: Domain = Domain {
     contains: |_, _| false,
     describe: "nowhere: Vulkan lets a device blend mip levels and bilinear weights with 4 bits, so a filtered fetch is not held to f16 precision (conformance and correctness are judged everywhere)",
 };
@@ -78,15 +83,15 @@ const FILTERED: Domain = Domain {
 /// The environment the sampling kernels are checked on: the courtyard at 16 px, its whole mip
 /// chain (small, so that the interpreter's loops stay short; every face, seam and level is
 /// reached).
-const COURTYARD_16: (&str, usize) = ("courtyard", 16);
+pub(super) const COURTYARD_16: (&str, usize) = ("courtyard", 16);
 
 /// A value in 0..k hashed from the case's geometry (fixed per case, varied across cases).
-fn pick(g: &Geometry, k: u32) -> f32 {
-    ((g.v[0].to_bits() ^ g.l[1].to_bits().rotate_left(11)) >> 7).wrapping_mul(0x9E37_79B9) as f32
+pub(super) fn pick(v: [f32; 3], l: [f32; 3], k: u32) -> f32 {
+    ((v[0].to_bits() ^ l[1].to_bits().rotate_left(11)) >> 7).wrapping_mul(0x9E37_79B9) as f32
         % k as f32
 }
 
-const SAMPLED_PARAMS: [(&str, crate::shader::Ty); 2] = [
+pub(super) const SAMPLED_PARAMS: [(&str, crate::shader::Ty); 2] = [
     ("environment", crate::shader::Ty::TextureCube),
     ("environment_sampler", crate::shader::Ty::Sampler),
 ];
@@ -118,20 +123,24 @@ const SPLIT_SUM_PARAMS: [(&str, crate::shader::Ty); 8] = [
 /// reach every face and seam: n is the case's light direction, mirrored below the horizon for
 /// half the cases (`pick`), and v keeps its angle to n (θv) in a plane turned about n by the
 /// light's azimuth. In f64, rounded once to f32.
-fn swept_frame(g: &Geometry) -> ([f32; 3], [f32; 3]) {
-    let sign = if pick(g, 2) == 0.0 { 1.0 } else { -1.0 };
-    let n = g.l.map(|x| sign * x as f64);
+fn swept_frame(s: &Surface) -> ([f32; 3], [f32; 3]) {
+    let sign = if pick(s.v(), s.l(), 2) == 0.0 {
+        1.0
+    } else {
+        -1.0
+    };
+    let n = s.l().map(|x| sign * x as f64);
     let (t, b) = crate::cases::frame(n);
-    let (sin_v, cos_v) = (g.v[0] as f64, g.v[2] as f64);
-    let phi = (g.l[1] as f64).atan2(g.l[0] as f64);
+    let (sin_v, cos_v) = (s.v()[0] as f64, s.v()[2] as f64);
+    let phi = (s.l()[1] as f64).atan2(s.l()[0] as f64);
     let v =
         [0, 1, 2].map(|i| (sin_v * (phi.cos() * t[i] + phi.sin() * b[i]) + cos_v * n[i]) as f32);
     (n.map(|x| x as f32), v)
 }
 
-fn split_sum_args(g: &Geometry) -> super::Args {
-    let (n, v) = swept_frame(g);
-    cat(&[&n, &v, &g.f0, &[g.f90, g.r]])
+fn split_sum_args(s: &Surface) -> super::entry::Args {
+    let (n, v) = swept_frame(s);
+    cat(&[&n, &v, &s.f0(), &[s.f90(), s.r()]])
 }
 
 /// A vector of the twin's f64 arguments.
@@ -156,7 +165,7 @@ type SplitSumSpecular =
     fn(&Cubemap, &Texture2d, Vec3<f64>, Vec3<f64>, [f64; 3], f64, f64) -> [f64; 3];
 
 /// A specular split sum's twin on the kernel's arguments.
-fn split_sum_twin(f: SplitSumSpecular, r: &crate::interp::Resources, a: &[f64]) -> Vec<f64> {
+fn split_sum_twin(f: SplitSumSpecular, r: &wgsl_cpu::interp::Resources, a: &[f64]) -> Vec<f64> {
     let (n, v, f0) = (w3(a, 0), w3(a, 3), [a[6], a[7], a[8]]);
     f(r.cubes[0], r.planes[0], n, v, f0, a[9], a[10]).to_vec()
 }
@@ -168,14 +177,14 @@ const fn split_sum_kernel(name: &'static str, twin: SampledTwin) -> Kernel {
         files: IBL,
         params: &SPLIT_SUM_PARAMS,
         result: V,
-        args: split_sum_args,
+        args: |s, _| split_sum_args(s),
         sampled: Some(split_sum_textures(twin)),
         domain: FILTERED,
-        ..Kernel::UNLIT
+        ..Kernel::DEFAULTS
     }
 }
 
-/// Every kernel of ibl.wgsl and ibl_bake.wgsl.
+/// Every kernel of ibl.wgsl.
 pub fn ibl_kernels() -> Vec<Kernel> {
     vec![
         Kernel {
@@ -183,11 +192,11 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             files: IBL,
             params: &[("n", V), ("r", V), ("a", F)],
             result: V,
-            args: |g| cat(&[&g.n, &mirror(g), &[g.a]]),
+            args: |s, _| cat(&[&s.n(), &mirror(s), &[s.a()]]),
             twin: twin!(|a| specular_dominant_direction(v3(a, 0), v3(a, 3), a[6])),
             relative_to_length: true,
             signed: true,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "prefiltered_lod",
@@ -195,9 +204,9 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             params: &[("perceptual_roughness", F), ("level_count", F)],
             result: F,
             // Chains of 1 to 8 levels (a 128-px cube's full chain), varied with the case.
-            args: |g| cat(&[&[g.r, 1.0 + ((g.v[0].to_bits() >> 9) % 8) as f32]]),
+            args: |s, _| cat(&[&[s.r(), 1.0 + ((s.v()[0].to_bits() >> 9) % 8) as f32]]),
             twin: twin!(|a| prefiltered_lod(a[0], a[1])),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "ibl_specular",
@@ -207,17 +216,17 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             // LD = the base colour (a radiance in [0, 1]); (DFG1, DFG2) = ((1 − Fc) E, Fc E) with
             // Fc = (1 − ⟨n·v⟩)⁵ and E = ⟨n·l⟩ standing for the albedo: any split of an albedo in
             // [0, 1] is a table entry.
-            args: |g| {
-                let Fc = (1.0 - g.NoV.max(0.0)).powi(5);
+            args: |s, _| {
+                let Fc = (1.0 - s.NoV().max(0.0)).powi(5);
                 cat(&[
-                    &g.base_color,
-                    &[(1.0 - Fc) * g.NoL.max(0.0), Fc * g.NoL.max(0.0)],
-                    &g.f0,
-                    &[g.f90],
+                    &s.base_color(),
+                    &[(1.0 - Fc) * s.NoL().max(0.0), Fc * s.NoL().max(0.0)],
+                    &s.f0(),
+                    &[s.f90()],
                 ])
             },
             twin: twin!(|a| ibl_specular(v3(a, 0), a[3], a[4], v3(a, 5), a[8])),
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "irradiance_sh9",
@@ -225,7 +234,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             params: &SH9_PARAMS,
             result: V,
             // The normal sweeps the case's light directions.
-            args: |g| cat(&[&g.l, courtyard_sh9()]),
+            args: |s, _| cat(&[&s.l(), courtyard_sh9()]),
             twin: twin!(|a| irradiance_sh9(
                 v3(a, 0),
                 v3(a, 3),
@@ -239,86 +248,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 v3(a, 27)
             )),
             signed: true,
-            ..Kernel::UNLIT
-        },
-        Kernel {
-            name: "prefiltered_radiance",
-            files: IBL_BAKE,
-            params: &[
-                SAMPLED_PARAMS[0],
-                SAMPLED_PARAMS[1],
-                ("n", V),
-                ("perceptual_roughness", F),
-                ("sample_count", F),
-            ],
-            result: V,
-            // The lobe's axis sweeps the case's light directions.
-            args: |g| cat(&[&g.l, &[g.r, DFG_CHECK_SAMPLES]]),
-            sampled: Some(Sampled {
-                environment: COURTYARD_16.0,
-                face_width: COURTYARD_16.1,
-                table: None,
-                twin: |r, a| {
-                    prefiltered_radiance(r.cubes[0], [a[0], a[1], a[2]], a[3], a[4]).to_vec()
-                },
-            }),
-            // log2 of the lod has no bound at r = 0 (there LD is the environment itself)
-            defined: Domain {
-                contains: |_, g| g.r > 0.0,
-                describe: "r > 0",
-            },
-            domain: FILTERED,
-            ..Kernel::UNLIT
-        },
-        Kernel {
-            name: "sh9_projection",
-            files: IBL_BAKE,
-            params: &[
-                SAMPLED_PARAMS[0],
-                SAMPLED_PARAMS[1],
-                ("face", F),
-                ("coefficient", F),
-            ],
-            result: V,
-            args: |g| {
-                cat(&[&[
-                    pick(g, 6),
-                    pick(
-                        &Geometry {
-                            v: g.l,
-                            l: g.v,
-                            ..*g
-                        },
-                        9,
-                    ),
-                ]])
-            },
-            // Its loop runs over every texel of a face: checked at 4 px (the same code at any
-            // width; `bake::check_sh9` checks the bake at its own).
-            sampled: Some(Sampled {
-                environment: COURTYARD_16.0,
-                face_width: 4,
-                table: None,
-                twin: |r, a| sh9_projection(r.cubes[0], a[0] as usize, a[1] as usize).to_vec(),
-            }),
-            domain: FILTERED,
-            signed: true,
-            ..Kernel::UNLIT
-        },
-        Kernel {
-            name: "dfg_integrals",
-            files: IBL_BAKE,
-            params: &[("NoV", F), ("perceptual_roughness", F), ("sample_count", F)],
-            result: V,
-            args: |g| cat(&[&[g.NoV, g.r, DFG_CHECK_SAMPLES]]),
-            twin: twin!(|a| dfg_integrals(a[0], a[1], a[2])),
-            defined: VIEW_ABOVE,
-            domain: DFG_STABLE,
-            // DFG1 and DFG2 are shares of one albedo, f0 DFG1 + f90 DFG2 (DFG1 + DFG2 for a white
-            // metal): DFG2 (1e-4 as ⟨n·v⟩ → 1) has only its absolute error to give, which that sum
-            // dilutes. Burley's albedo, the third, is of the same size.
-            relative_to_length: true,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "dfg_lookup",
@@ -331,13 +261,13 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             ],
             result: V,
             // ⟨n·v⟩ from −0.1 to 1.1 and r to 1.1: the clamps at both edges are reached.
-            args: |g| cat(&[&[1.2 * g.NoV - 0.1, 1.1 * g.r]]),
+            args: |s, _| cat(&[&[1.2 * s.NoV() - 0.1, 1.1 * s.r()]]),
             sampled: Some(split_sum_textures(|r, a| {
                 dfg_lookup(r.planes[0], a[0], a[1]).to_vec()
             })),
             domain: FILTERED,
             relative_to_length: true,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         split_sum_kernel("ibl_specular_radiance", |r, a| {
             split_sum_twin(ibl_specular_radiance, r, a)
@@ -365,9 +295,9 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 SH9_PARAMS[9],
             ],
             result: V,
-            args: |g| {
-                let (n, v) = swept_frame(g);
-                cat(&[&n, &v, &[g.r], courtyard_sh9()])
+            args: |s, _| {
+                let (n, v) = swept_frame(s);
+                cat(&[&n, &v, &[s.r()], courtyard_sh9()])
             },
             sampled: Some(split_sum_textures(|r, a| {
                 let sh = std::array::from_fn(|k| w3(a, 7 + 3 * k));
@@ -375,7 +305,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             })),
             domain: FILTERED,
             signed: true,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
         Kernel {
             name: "skybox_radiance",
@@ -384,7 +314,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             result: V,
             // Directions over the whole sphere (the case's light direction, mirrored below the
             // horizon for half the cases), so that every face and seam is drawn.
-            args: |g| cat(&[&swept_frame(g).0]),
+            args: |s, _| cat(&[&swept_frame(s).0]),
             sampled: Some(Sampled {
                 environment: COURTYARD_16.0,
                 face_width: COURTYARD_16.1,
@@ -392,7 +322,7 @@ pub fn ibl_kernels() -> Vec<Kernel> {
                 twin: |r, a| skybox_radiance(r.cubes[0], w3(a, 0)).to_vec(),
             }),
             domain: FILTERED,
-            ..Kernel::UNLIT
+            ..Kernel::DEFAULTS
         },
     ]
 }

@@ -1,17 +1,20 @@
 //! index.html: opens with no server and no network (inline CSS, no scripts from elsewhere).
 
-use super::failed_verdicts;
-use crate::approximation::LightsCost;
+use super::plot::heat_map_svg;
+use super::text::{escape, failed_verdicts, fmt_ulp, fmt_width};
 use crate::bake::BakeCheck;
+use crate::check::KernelStats;
 use crate::gpu::AdapterReport;
-use crate::ibl_cost::IblCost;
-use crate::verdict::KernelStats;
+use crate::study::ibl::IblCost;
+use crate::study::lights::LightsCost;
 
-pub fn escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
+/// What a check report shows beside the kernels: the bakes checked GPU against CPU, and what the
+/// approximations' accuracy costs.
+#[derive(Default)]
+pub struct Extras<'a> {
+    pub bakes: &'a [BakeCheck],
+    pub lights: Option<&'a LightsCost>,
+    pub ibl: Option<&'a IblCost>,
 }
 
 const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:2em;max-width:1200px}\
@@ -33,7 +36,7 @@ pub fn check_page(
     all: &[KernelStats],
     adapter: &AdapterReport,
     command: &str,
-    extras: &super::Extras,
+    extras: &Extras,
 ) -> String {
     let pass = all.iter().all(|s| s.pass()) && extras.bakes.iter().all(|b| b.pass());
     let mut h = format!(
@@ -71,10 +74,10 @@ apart, never as passes).</p>",
             pct(s.stability, s.in_domain),
             s.nonfinite,
             s.indeterminate,
-            super::fmt_ulp(s.ulp_max),
-            super::fmt_ulp(s.ulp_median),
-            super::fmt_width(s.width_max),
-            super::fmt_width(s.width_median),
+            fmt_ulp(s.ulp_max),
+            fmt_ulp(s.ulp_median),
+            fmt_width(s.width_max),
+            fmt_width(s.width_median),
             if s.pass() { "<span class=pass>PASS</span>" } else { "<span class=fail>FAIL</span>" },
             k = escape(&s.kernel),
         ));
@@ -184,7 +187,7 @@ error and are left out.</p>",
     h.push_str("</ul><p>Heat maps: the specular map is on the mirror direction (view and light centre at 0.6 rad, opposite), the illuminance maps with the view at 0.6 rad and a tilt of 0.5 rad; grey cells are dark.</p>");
     for m in &l.heat_maps {
         h.push_str("<div>");
-        h.push_str(&super::plot::heat_map_svg(m));
+        h.push_str(&heat_map_svg(m));
         h.push_str("</div>");
     }
     h
@@ -269,7 +272,7 @@ second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th cla
     h.push_str("<h3>Where the split sum errs</h3>");
     for m in &c.heat_maps {
         h.push_str("<div>");
-        h.push_str(&super::plot::heat_map_svg(m));
+        h.push_str(&heat_map_svg(m));
         h.push_str("</div>");
     }
     h

@@ -1,7 +1,7 @@
 //! junit.xml for CI: one test case per kernel.
 
-use super::{escape, failed_verdicts};
-use crate::verdict::KernelStats;
+use super::text::{escape, failed_verdicts};
+use crate::check::KernelStats;
 
 pub fn junit(all: &[KernelStats]) -> String {
     let failures = all.iter().filter(|s| !s.pass()).count();

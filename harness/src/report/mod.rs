@@ -3,12 +3,14 @@
 mod html;
 mod junit;
 pub mod plot;
+mod text;
 
+use crate::check::KernelStats;
 use crate::gpu::AdapterReport;
-use crate::verdict::KernelStats;
 use std::path::Path;
 
-pub use html::{escape, ibl_page, lights_page};
+pub use html::{ibl_page, lights_page, Extras};
+pub use text::{escape, failed_verdicts, table, table_row};
 
 /// Write `contents` to `dir/name` through a temporary file and a rename, so an interrupted run
 /// never leaves half a file.
@@ -17,114 +19,6 @@ pub fn write_atomic(dir: &Path, name: &str, contents: &[u8]) -> std::io::Result<
     let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
     std::fs::write(&tmp, contents)?;
     std::fs::rename(&tmp, dir.join(name))
-}
-
-fn fmt_ulp(x: f64) -> String {
-    if x.is_infinite() {
-        "inf".into()
-    } else if x >= 100.0 {
-        format!("{x:.0}")
-    } else {
-        format!("{x:.2}")
-    }
-}
-
-fn fmt_width(x: f64) -> String {
-    if x.is_infinite() {
-        "inf".into()
-    } else if x == 0.0 {
-        "0".into()
-    } else {
-        format!("{x:.1e}")
-    }
-}
-
-const HEADER: &str = "kernel                              cases  in domain  unjudged  conform  correct   stable  nonfin  indet   ulp max  ulp med  width max  width med  verdict";
-
-/// One kernel's row: conformance and correctness count over the judged cases (all but
-/// `unjudged`), stability over the cases in the documented domain.
-pub fn table_row(s: &KernelStats) -> String {
-    format!(
-        "{:<34} {:>9} {:>10} {:>9} {:>8} {:>8} {:>8} {:>7} {:>6} {:>9} {:>8} {:>10} {:>10}  {}",
-        s.kernel,
-        s.cases,
-        s.in_domain,
-        s.unjudged,
-        s.conformance,
-        s.correctness,
-        s.stability,
-        s.nonfinite,
-        s.indeterminate,
-        fmt_ulp(s.ulp_max),
-        fmt_ulp(s.ulp_median),
-        fmt_width(s.width_max),
-        fmt_width(s.width_median),
-        if s.pass() { "PASS" } else { "FAIL" }
-    )
-}
-
-/// The verdict table, one row per kernel, then each failing kernel's worst case.
-pub fn table(all: &[KernelStats]) -> String {
-    let mut out = String::from(HEADER);
-    out.push('\n');
-    for s in all {
-        out.push_str(&table_row(s));
-        out.push('\n');
-    }
-    for s in all {
-        if let Some(a) = &s.approximation {
-            out.push_str(&format!(
-                "{}: approximates {}; relative error max {:.2e}, p95 {:.2e}, median {:.2e}\n",
-                s.kernel, a.exact, a.rel_error_max, a.rel_error_p95, a.rel_error_median
-            ));
-        }
-    }
-    for s in all.iter().filter(|s| !s.pass()) {
-        if let Some(w) = &s.worst {
-            out.push_str(&format!(
-                "{} worst case: args {:?} gpu {:?} envelope {:?} shader math {:?} reference {:?} ({})\n",
-                s.kernel,
-                w.args,
-                w.gpu,
-                w.envelope,
-                w.math,
-                w.reference,
-                failed_verdicts(&w.verdict)
-            ));
-        }
-    }
-    out
-}
-
-pub fn failed_verdicts(v: &crate::verdict::Verdict) -> String {
-    let mut f = Vec::new();
-    if !v.conformance {
-        f.push("conformance");
-    }
-    if !v.correctness {
-        f.push("correctness");
-    }
-    if !v.stability {
-        f.push(if v.indeterminate {
-            "stability: indeterminate envelope"
-        } else {
-            "stability: envelope wider than budget"
-        });
-    }
-    if f.is_empty() {
-        "passes".into()
-    } else {
-        format!("fails {}", f.join(", "))
-    }
-}
-
-/// What a check report shows beside the kernels: the bakes checked GPU against CPU, and what the
-/// approximations' accuracy costs.
-#[derive(Default)]
-pub struct Extras<'a> {
-    pub bakes: &'a [crate::bake::BakeCheck],
-    pub lights: Option<&'a crate::approximation::LightsCost>,
-    pub ibl: Option<&'a crate::ibl_cost::IblCost>,
 }
 
 /// index.html, summary.json, junit.xml and one CSV per kernel with its worst case (the input of

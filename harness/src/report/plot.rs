@@ -1,8 +1,8 @@
 //! Pictures for the report as inline SVG (no scripts, no files to fetch): heat maps of relative
 //! error on a logarithmic colour scale.
 
-use super::escape;
-use crate::approximation::HeatMap;
+use super::text::escape;
+use crate::study::lights::HeatMap;
 
 /// The colour of t ∈ [0, 1]: dark blue (small error) through green and yellow to red (large).
 fn colour(t: f64) -> String {

@@ -1,0 +1,144 @@
+//! Physics of the reference (CPU only): reciprocity, the white furnace, Burley's albedo.
+#![allow(non_snake_case)]
+
+use cpu_ref::brdf::*;
+use cpu_ref::truth::albedo::{burley_albedo, specular_albedo};
+use wgsl_cpu::{Interval, Real, Vec3};
+
+fn iv(x: f64) -> Interval {
+    Interval::c(x)
+}
+
+fn overlap(a: Interval, b: Interval) -> bool {
+    a.lo <= b.hi && b.lo <= a.hi
+}
+
+/// Helmholtz reciprocity f(v, l) = f(l, v), term by term: swapping v and l swaps ⟨n·v⟩ and ⟨n·l⟩
+/// and leaves h, ⟨n·h⟩ and ⟨l·h⟩ = ⟨v·h⟩ unchanged. Exact mathematics, checked with intervals:
+/// the swapped intervals must overlap (no tolerance to pick).
+#[test]
+fn every_term_is_reciprocal() {
+    let grid = [0.0, 1e-3, 0.1, 0.37, 0.5, 0.8, 0.999, 1.0];
+    for &r in &[0.045, 0.2, 0.5, 0.9, 1.0] {
+        let a = iv(r * r);
+        for &x in &grid {
+            for &y in &grid {
+                let (mv, ml) = (iv(x.max(1e-5)), iv(y.max(1e-5)));
+                let v1 = V_SmithGGXCorrelated(mv, ml, a);
+                let v2 = V_SmithGGXCorrelated(ml, mv, a);
+                assert!(overlap(v1, v2), "V not symmetric at {x} {y} {r}");
+                let v1 = V_SmithGGXCorrelatedFast(mv, ml, a);
+                let v2 = V_SmithGGXCorrelatedFast(ml, mv, a);
+                assert!(overlap(v1, v2), "V fast not symmetric at {x} {y} {r}");
+                let LoH = iv(0.6);
+                let d1 = Fd_Burley(mv, ml, LoH, iv(r));
+                let d2 = Fd_Burley(ml, mv, LoH, iv(r));
+                assert!(overlap(d1, d2), "Fd_Burley not symmetric at {x} {y} {r}");
+            }
+        }
+    }
+}
+
+/// brdf_standard itself with v and l swapped. Frostbite's guard |n·v| + 1e-5 is given to the view
+/// side only, so reciprocity is exact only where ⟨n·v⟩ = ⟨n·l⟩; there it must hold exactly.
+#[test]
+fn brdf_standard_is_reciprocal_where_its_guard_is_symmetric() {
+    for &r in &[0.045, 0.3, 0.7, 1.0] {
+        for &theta in &[0.1f64, 0.6, 1.2] {
+            for &phi in &[0.3f64, 1.7, 3.0] {
+                let n = Vec3::new(iv(0.0), iv(0.0), iv(1.0));
+                let v = Vec3::new(iv(theta.sin()), iv(0.0), iv(theta.cos()));
+                // l at the same polar angle: ⟨n·v⟩ = ⟨n·l⟩, so both orders guard equally
+                let l = Vec3::new(
+                    iv(theta.sin() * phi.cos()),
+                    iv(theta.sin() * phi.sin()),
+                    iv(theta.cos()),
+                );
+                let base = Vec3::new(iv(0.8), iv(0.5), iv(0.2));
+                let f1 = brdf_standard(n, v, l, base, iv(0.3), iv(r), iv(0.5));
+                let f2 = brdf_standard(n, l, v, base, iv(0.3), iv(r), iv(0.5));
+                for (a, b) in f1.to_array().iter().zip(f2.to_array()) {
+                    assert!(
+                        overlap(*a, b),
+                        "not reciprocal at r {r} θ {theta} φ {phi}: {a:?} {b:?}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+/// The white furnace: the specular lobe's directional albedo with F = 1 never exceeds 1, and
+/// matches docs/REFERENCE.md's quadrature values to their 4 published decimals. Tolerance: the
+/// quadrature's own refinement error plus half a unit of the last published digit.
+#[test]
+fn white_furnace_of_the_specular_lobe() {
+    // At α = 1, D = 1/π and V = 1/(2(⟨n·l⟩ + ⟨n·v⟩)); at ⟨n·v⟩ = 1 the integral is
+    // 2π ∫₀¹ (1/π) μ / (2(1 + μ)) dμ = 1 − ln 2 = 0.306853 exactly. (docs/REFERENCE.md prints 0.3068:
+    // truncated, not rounded; the closed form settles it.)
+    let e = specular_albedo(1.0, 1.0, 256);
+    assert!(
+        (e.value - (1.0 - std::f64::consts::LN_2)).abs() <= e.error + 1e-12,
+        "{e:?}"
+    );
+    let known = [(1.0, 0.5, 0.4507), (0.75, 0.5, 0.6632), (0.5, 0.5, 0.8573)];
+    for (r, mu, want) in known {
+        let e = specular_albedo(r, mu, 256);
+        let tol = e.error + 0.5e-4;
+        assert!(
+            (e.value - want).abs() <= tol,
+            "E(r={r}, μ={mu}) = {} ± {}, want {want}",
+            e.value,
+            e.error
+        );
+    }
+    for &r in &[0.2, 0.4, 0.6, 0.8, 1.0] {
+        for &mu in &[0.05, 0.3, 0.6, 1.0] {
+            let e = specular_albedo(r, mu, 192);
+            assert!(
+                e.value - e.error <= 1.0,
+                "albedo above 1 at r {r} μ {mu}: {e:?}"
+            );
+            assert!(e.value > 0.0);
+        }
+    }
+}
+
+/// Frostbite's renormalized Burley keeps the diffuse albedo at or below 1 except at grazing view
+/// at high roughness, where the retro-reflection term S(⟨n·v⟩) → F_D90 > 1 wins: measured
+/// 1.0058 at r = 1, ⟨n·v⟩ = 0.02 and 1.030 at ⟨n·v⟩ = 0.001. This test holds both facts.
+#[test]
+fn renormalized_burley_albedo_stays_at_or_below_one_away_from_grazing() {
+    for &r in &[0.0, 0.25, 0.5, 0.75, 1.0] {
+        for &mu in &[0.05, 0.2, 0.5, 0.8, 1.0] {
+            let e = burley_albedo(r, mu, 128);
+            assert!(
+                e.value - e.error <= 1.0,
+                "Burley albedo {e:?} above 1 at r {r} μ {mu}"
+            );
+        }
+    }
+    let grazing = burley_albedo(1.0, 0.001, 128);
+    assert!(grazing.value - grazing.error > 1.0, "{grazing:?}");
+    // Without the renormalization (energy factor 1 instead of 1/1.51) it exceeds 1 broadly: the
+    // renormalization is what the first check measures, so it is not vacuous.
+    let raw = burley_albedo(1.0, 0.5, 128).value * 1.51;
+    assert!(raw > 1.0, "raw {raw}");
+}
+
+#[test]
+fn known_values_of_the_small_functions() {
+    // Frostbite 3.2.1: reflectance 0.5 ↔ f0 = 0.04; IoR 1.5 ↔ f0 = 0.04.
+    assert!((f0_from_reflectance(0.5f64) - 0.04).abs() < 1e-15);
+    assert!((f0_from_ior(1.5f64) - 0.04).abs() < 1e-15);
+    assert_eq!(f0_from_ior(1.0f64), 0.0);
+    assert!((Fd_Lambert::<f64>() - std::f64::consts::FRAC_1_PI).abs() < 1e-16);
+    // At normal incidence Schlick gives f0; at grazing, f90.
+    let f0 = Vec3::new(0.04, 0.5, 0.9);
+    assert_eq!(F_Schlick(f0, 1.0, 1.0), f0);
+    assert_eq!(F_Schlick(f0, 0.7f64, 0.0).x, 0.7);
+    // GGX is normalized: ∫ D ⟨n·h⟩ dω = 1, checked by the furnace's quadrature at ⟨n·v⟩ = 1 for
+    // α = 1, where D = 1/π is constant: ∫ (1/π) cos dω = 1.
+    assert!((D_GGX(0.3f64, 1.0) - std::f64::consts::FRAC_1_PI).abs() < 1e-15);
+    let _ = Real::sqrt(4.0f64);
+}

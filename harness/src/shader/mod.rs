@@ -1,0 +1,238 @@
+//! Shader sources: composing files, parsing and validating with naga, reflecting a function's
+//! signature, and generating the compute wrapper from that reflection (no hand-written glue).
+
+use crate::{Error, Location};
+mod reflect;
+
+pub use reflect::{Reflected, Ty, WRAPPER_WORKGROUP};
+
+use naga::{Handle, Module};
+use std::path::{Path, PathBuf};
+
+/// The shipped shading library, embedded so the binary works from any directory.
+pub const SHIPPED: &[(&str, &str)] = &[
+    (
+        "shaders/common.wgsl",
+        include_str!("../../../shaders/common.wgsl"),
+    ),
+    (
+        "shaders/brdf.wgsl",
+        include_str!("../../../shaders/brdf.wgsl"),
+    ),
+    (
+        "shaders/punctual.wgsl",
+        include_str!("../../../shaders/punctual.wgsl"),
+    ),
+    (
+        "shaders/area.wgsl",
+        include_str!("../../../shaders/area.wgsl"),
+    ),
+    (
+        "shaders/ltc.wgsl",
+        include_str!("../../../shaders/ltc.wgsl"),
+    ),
+    (
+        "shaders/sampling.wgsl",
+        include_str!("../../../shaders/sampling.wgsl"),
+    ),
+    (
+        "shaders/area_sampling.wgsl",
+        include_str!("../../../shaders/area_sampling.wgsl"),
+    ),
+    (
+        "shaders/ibl.wgsl",
+        include_str!("../../../shaders/ibl.wgsl"),
+    ),
+    (
+        "shaders/ibl_bake.wgsl",
+        include_str!("../../../shaders/ibl_bake.wgsl"),
+    ),
+];
+
+/// Several files concatenated into one WGSL module, remembering where each came from.
+#[derive(Clone, Debug)]
+pub struct Source {
+    pub text: String,
+    segments: Vec<(PathBuf, usize, usize)>,
+}
+
+impl Source {
+    pub fn new() -> Self {
+        Source {
+            text: String::new(),
+            segments: vec![],
+        }
+    }
+    pub fn push(&mut self, file: impl Into<PathBuf>, text: &str) {
+        let start = self.text.len();
+        self.text.push_str(text);
+        if !text.ends_with('\n') {
+            self.text.push('\n');
+        }
+        self.segments.push((file.into(), start, self.text.len()));
+    }
+    /// The shipped library: every file of shaders/, in dependency order.
+    pub fn shipped() -> Self {
+        let mut s = Source::new();
+        for (p, t) in SHIPPED {
+            s.push(*p, t);
+        }
+        s
+    }
+    /// A user's files, read from disk, in the order given.
+    pub fn from_files(paths: &[PathBuf]) -> Result<Self, Error> {
+        let mut s = Source::new();
+        for p in paths {
+            let t = std::fs::read_to_string(p)
+                .map_err(|e| Error::input(format!("{}: cannot read: {e}", p.display())))?;
+            s.push(p.clone(), &t);
+        }
+        Ok(s)
+    }
+    pub fn locate(&self, offset: usize) -> Location {
+        for (file, start, end) in &self.segments {
+            if offset >= *start && offset < *end {
+                let before = &self.text[*start..offset];
+                let line = before.matches('\n').count() + 1;
+                let column =
+                    offset - before.rfind('\n').map(|p| start + p + 1).unwrap_or(*start) + 1;
+                return Location {
+                    file: file.clone(),
+                    line,
+                    column,
+                };
+            }
+        }
+        Location {
+            file: Path::new("<generated>").into(),
+            line: 0,
+            column: 0,
+        }
+    }
+}
+
+impl Default for Source {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+/// A parsed, validated module with its source.
+pub struct Program {
+    pub source: Source,
+    pub module: Module,
+    pub info: naga::valid::ModuleInfo,
+}
+
+impl Program {
+    /// The user's files, read, composed in the order given, parsed and validated.
+    pub fn from_files<P: AsRef<Path>>(paths: &[P]) -> Result<Program, Error> {
+        let paths: Vec<PathBuf> = paths.iter().map(|p| p.as_ref().to_path_buf()).collect();
+        Program::compile(Source::from_files(&paths)?)
+    }
+    /// The shipped library (shaders/).
+    pub fn shipped() -> Program {
+        Program::compile(Source::shipped()).expect("the shipped shaders compile")
+    }
+
+    pub fn compile(source: Source) -> Result<Program, Error> {
+        let module = naga::front::wgsl::parse_str(&source.text).map_err(|e| {
+            let at = e
+                .location(&source.text)
+                .map(|l| source.locate(l.offset as usize));
+            Error::Input {
+                at,
+                message: format!("error: {}", e.message()),
+            }
+        })?;
+        let mut v = naga::valid::Validator::new(
+            naga::valid::ValidationFlags::all(),
+            naga::valid::Capabilities::default(),
+        );
+        let info = v.validate(&module).map_err(|e| {
+            let at = e
+                .spans()
+                .next()
+                .and_then(|(sp, _)| sp.to_range())
+                .map(|r| source.locate(r.start));
+            Error::Input {
+                at,
+                message: format!("error: {}", e.as_inner()),
+            }
+        })?;
+        Ok(Program {
+            source,
+            module,
+            info,
+        })
+    }
+
+    pub fn function(&self, name: &str) -> Option<Handle<naga::Function>> {
+        self.module
+            .functions
+            .iter()
+            .find(|(_, f)| f.name.as_deref() == Some(name))
+            .map(|(h, _)| h)
+    }
+
+    /// A module-scope f32 constant's value.
+    pub fn constant_f32(&self, name: &str) -> Option<f32> {
+        let (_, c) = self
+            .module
+            .constants
+            .iter()
+            .find(|(_, c)| c.name.as_deref() == Some(name))?;
+        match self.module.global_expressions[c.init] {
+            naga::Expression::Literal(naga::Literal::F32(x)) => Some(x),
+            naga::Expression::Literal(naga::Literal::AbstractFloat(x)) => Some(x as f32),
+            _ => None,
+        }
+    }
+
+    /// The reflected signature of a function: parameter names and types, and the result type.
+    pub fn reflect(&self, name: &str) -> Option<Reflected> {
+        let h = self.function(name)?;
+        let f = &self.module.functions[h];
+        let ty = |t: Handle<naga::Type>| Ty::of(&self.module.types[t].inner);
+        Some(Reflected {
+            handle: h,
+            params: f
+                .arguments
+                .iter()
+                .map(|a| (a.name.clone().unwrap_or_default(), ty(a.ty)))
+                .collect(),
+            result: f.result.as_ref().map(|r| ty(r.ty)),
+        })
+    }
+
+    /// What the interpreter could not evaluate, at its place in the user's file.
+    pub fn interp_error(&self, e: wgsl_cpu::interp::InterpError) -> Error {
+        match e.offset {
+            Some(o) => Error::at(self.locate(o), e.to_string()),
+            None => Error::input(e.to_string()),
+        }
+    }
+
+    /// Where a byte offset of the composed text is.
+    pub fn locate(&self, offset: u32) -> Location {
+        self.source.locate(offset as usize)
+    }
+}
+
+/// The shipped library with `from` replaced by `to` in one shader file (the checks' mutants);
+/// panics when `from` is not there, so a mutant can never silently test the original.
+pub fn mutated_library(file: &str, from: &str, to: &str) -> Result<Program, Error> {
+    let mut source = Source::new();
+    let mut found = false;
+    for (path, text) in SHIPPED {
+        if path.ends_with(file) {
+            assert!(text.contains(from), "{file} no longer contains {from:?}");
+            found = true;
+            source.push(*path, &text.replace(from, to));
+        } else {
+            source.push(*path, text);
+        }
+    }
+    assert!(found, "no shipped file {file}");
+    Program::compile(source)
+}
