@@ -43,7 +43,7 @@ fn illuminance_sphere_or_disk(cos_theta: f32, sin_sigma_sqr: f32) -> f32 {
     let x = sqrt(1.0 / sin_sigma_sqr - 1.0);
     let y = clamp(-x * (cos_theta / sin_theta), -1.0, 1.0);
     let sin_theta_sqrt_y = sin_theta * sqrt(1.0 - y * y);
-    let e = (cos_theta * acos(y) - x * sin_theta_sqrt_y) * sin_sigma_sqr + atan(sin_theta_sqrt_y / x);
+    let e = (cos_theta * acos_from_atan(y) - x * sin_theta_sqrt_y) * sin_sigma_sqr + atan(sin_theta_sqrt_y / x);
     return max(e, 0.0);
 }
 
@@ -74,16 +74,17 @@ fn disk_light_illuminance(n: vec3<f32>, to_light: vec3<f32>, light_normal: vec3<
 }
 
 // Solid angle of the spherical quadrilateral with corners p0..p3 (in order): its interior angles
-// less 2 pi (Girard's theorem), each the angle between neighbouring edge planes.
+// less 2 pi (Girard's theorem), each the angle between neighbouring edge planes (acos through
+// atan, bounded at right angles and at +-1: common.wgsl).
 fn rectangle_solid_angle(p0: vec3<f32>, p1: vec3<f32>, p2: vec3<f32>, p3: vec3<f32>) -> f32 {
     let n0 = normalize(cross(p0, p1));
     let n1 = normalize(cross(p1, p2));
     let n2 = normalize(cross(p2, p3));
     let n3 = normalize(cross(p3, p0));
-    let g0 = acos(clamp(dot(-n0, n1), -1.0, 1.0));
-    let g1 = acos(clamp(dot(-n1, n2), -1.0, 1.0));
-    let g2 = acos(clamp(dot(-n2, n3), -1.0, 1.0));
-    let g3 = acos(clamp(dot(-n3, n0), -1.0, 1.0));
+    let g0 = acos_from_atan(clamp(dot(-n0, n1), -1.0, 1.0));
+    let g1 = acos_from_atan(clamp(dot(-n1, n2), -1.0, 1.0));
+    let g2 = acos_from_atan(clamp(dot(-n2, n3), -1.0, 1.0));
+    let g3 = acos_from_atan(clamp(dot(-n3, n0), -1.0, 1.0));
     return max(g0 + g1 + g2 + g3 - 2.0 * PI, 0.0);
 }
 
@@ -113,7 +114,7 @@ fn form_factor_edge(n: vec3<f32>, a: vec3<f32>, b: vec3<f32>) -> f32 {
     let ub = normalize(b);
     let c = cross(ua, ub);
     let s = length(c);
-    let theta = acos(clamp(dot(ua, ub), -1.0, 1.0));
+    let theta = acos_from_atan(clamp(dot(ua, ub), -1.0, 1.0));
     // theta / sin(theta) tends to 1 as the arc shrinks
     let k = select(1.0, theta / s, s > 1e-7);
     return k * dot(c, n);

@@ -21,3 +21,14 @@ fn pow5(x: f32) -> f32 {
 fn one_minus_pow5_complement(u: f32) -> f32 {
     return u * (5.0 + u * (-10.0 + u * (10.0 + u * (-5.0 + u))));
 }
+
+// acos(x) for x in [-1, 1], through atan: WGSL bounds atan(x) for every x (4096 ULP), while acos
+// inherits its bound from atan2(sqrt(1 - x^2), x), which has none where x = 0 or x = +-1 (atan2
+// is bounded only for |x| >= 2^-126 and a normal first argument). acos(x) = 2 atan(sqrt((1 - x) /
+// (1 + x))) for x >= 0, and pi minus that of -x below. The max keeps a quotient of 0 that WGSL's
+// 2.5 ULP let round below it from sqrt's unbounded negative side.
+fn acos_from_atan(x: f32) -> f32 {
+    let s = abs(x);
+    let half = atan(sqrt(max((1.0 - s) / (1.0 + s), 0.0)));
+    return select(2.0 * half, PI - 2.0 * half, x < 0.0);
+}

@@ -41,14 +41,17 @@ fn irradiance_sh9(n: vec3<f32>, c0: vec3<f32>, c1: vec3<f32>, c2: vec3<f32>, c3:
     return band0 + band1 + band2;
 }
 
-// The DFG table's (DFG1, DFG2, Burley albedo) at (<n.v>, r): ibl_bake's table holds them at texel
-// centres (i + 1/2) / size, linear in both <n.v> and r (pbrcheck bench ibl measures why r, not
-// alpha). The coordinates are clamped to the outer centres, so the fetch never blends in the
-// opposite edge whatever address mode the sampler has, and a normal that faces away from v
-// (<n.v> < 0, as a normal map can give) reads the grazing view.
+// The DFG table's (DFG1, DFG2, Burley albedo) at (<n.v>, r): texel k of each axis holds the value
+// at coordinate (k + 1) / size, the coordinates being sqrt(<n.v>) (which spends texels where the
+// integrals change fastest, at grazing view) and r (pbrcheck bench ibl measures why r, not
+// alpha), so that the last row and column are r = 1 and <n.v> = 1 exactly. Coordinate c is then
+// texture coordinate c - 1/(2 size), clamped to the outer texel centres: the fetch never blends in
+// the opposite edge whatever address mode the sampler has, and a normal that faces away from v
+// (<n.v> < 0, as a normal map can give) reads the first column.
 fn dfg_lookup(dfg: texture_2d<f32>, dfg_sampler: sampler, NoV: f32, perceptual_roughness: f32) -> vec3<f32> {
-    let edge = 0.5 / vec2<f32>(textureDimensions(dfg));
-    let uv = clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge);
+    let half_texel = 0.5 / vec2<f32>(textureDimensions(dfg));
+    let c = vec2<f32>(sqrt(max(NoV, 0.0)), perceptual_roughness);
+    let uv = clamp(c - half_texel, half_texel, 1.0 - half_texel);
     return textureSampleLevel(dfg, dfg_sampler, uv, 0.0).rgb;
 }
 

@@ -35,24 +35,40 @@ fn get_angle_att(normalized_light_vector: vec3<f32>, spot_dir: vec3<f32>, light_
     return attenuation * attenuation;
 }
 
-// A point light of intensity I [cd] at to_light from the shading point: f(v, l) I att <n.l>.
+// A point light of intensity I [cd] at to_light from the shading point: f(v, l) I att <n.l>, and
+// nothing from below the horizon, where the BRDF is not evaluated (there l may be -v, whose half
+// vector has no direction).
 fn point_light(n: vec3<f32>, v: vec3<f32>, to_light: vec3<f32>, base_color: vec3<f32>, metallic: f32, perceptual_roughness: f32, reflectance: f32, intensity: f32, inv_sqr_att_radius: f32) -> vec3<f32> {
     let l = normalize(to_light);
-    let illuminance = intensity * get_distance_att(to_light, inv_sqr_att_radius) * saturate(dot(n, l));
+    let NoL = dot(n, l);
+    if (NoL <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    let illuminance = intensity * get_distance_att(to_light, inv_sqr_att_radius) * saturate(NoL);
     return brdf_standard(n, v, l, base_color, metallic, perceptual_roughness, reflectance) * illuminance;
 }
 
-// A spot light: the point light times its cone; spot_dir is the axis it shines along.
+// A spot light: the point light times its cone; spot_dir is the axis it shines along. Nothing
+// from below the horizon, as for the point light.
 fn spot_light(n: vec3<f32>, v: vec3<f32>, to_light: vec3<f32>, base_color: vec3<f32>, metallic: f32, perceptual_roughness: f32, reflectance: f32, intensity: f32, inv_sqr_att_radius: f32, spot_dir: vec3<f32>, light_angle_scale: f32, light_angle_offset: f32) -> vec3<f32> {
     let l = normalize(to_light);
+    let NoL = dot(n, l);
+    if (NoL <= 0.0) {
+        return vec3<f32>(0.0);
+    }
     let cone = get_angle_att(l, spot_dir, light_angle_scale, light_angle_offset);
-    let illuminance = intensity * get_distance_att(to_light, inv_sqr_att_radius) * cone * saturate(dot(n, l));
+    let illuminance = intensity * get_distance_att(to_light, inv_sqr_att_radius) * cone * saturate(NoL);
     return brdf_standard(n, v, l, base_color, metallic, perceptual_roughness, reflectance) * illuminance;
 }
 
-// A directional light (the sun) given by its illuminance [lux] on a surface facing it.
+// A directional light (the sun) given by its illuminance [lux] on a surface facing it; nothing
+// from below the horizon.
 fn directional_light(n: vec3<f32>, v: vec3<f32>, l: vec3<f32>, base_color: vec3<f32>, metallic: f32, perceptual_roughness: f32, reflectance: f32, illuminance: f32) -> vec3<f32> {
-    return brdf_standard(n, v, l, base_color, metallic, perceptual_roughness, reflectance) * (illuminance * saturate(dot(n, l)));
+    let NoL = dot(n, l);
+    if (NoL <= 0.0) {
+        return vec3<f32>(0.0);
+    }
+    return brdf_standard(n, v, l, base_color, metallic, perceptual_roughness, reflectance) * (illuminance * saturate(NoL));
 }
 
 // Several lights add: a point, a spot and the sun on one surface, as a forward shader sums them.

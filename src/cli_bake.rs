@@ -15,18 +15,19 @@ pub struct BakeArgs {
     /// (white, black, sun).
     #[arg(value_name = "ENV")]
     pub environment: String,
-    /// Face width of the cubemap, a power of two.
-    #[arg(long, default_value_t = 128)]
+    /// Face width of the cubemap, a power of two from 2 to 2048 (its mip chain in RGBA f32 is
+    /// 6 · 16 · 4/3 · size² bytes: 537 MB at 2048, and the CPU keeps a copy).
+    #[arg(long, default_value_t = 128, value_parser = crate::count(2, 2048))]
     pub size: usize,
     /// Prefiltered levels (level 0 is the environment; the last is r = 1) [default: 6, or the
     /// whole mip chain of a smaller cube].
     #[arg(long)]
     pub levels: Option<usize>,
-    /// Hammersley samples per prefiltered texel.
-    #[arg(long, default_value_t = 1024)]
+    /// Hammersley samples per prefiltered texel, 1 to 65536.
+    #[arg(long, default_value_t = 1024, value_parser = clap::value_parser!(u32).range(1..=65536))]
     pub samples: u32,
-    /// DFG table size (texels per side).
-    #[arg(long, default_value_t = 128)]
+    /// DFG table size (texels per side), 1 to 1024 (the bake's check interprets every texel).
+    #[arg(long, default_value_t = 128, value_parser = crate::count(1, 1024))]
     pub dfg_size: usize,
     /// Output folder: dfg.exr (DFG1, DFG2, Burley albedo in R, G, B; ⟨n·v⟩ across, r up),
     /// prefiltered-N.exr per level (the six faces side by side in Vulkan's order +x, −x, +y,
@@ -57,9 +58,7 @@ pub fn run(a: BakeArgs) -> Result<u8, Error> {
             a.size
         )));
     }
-    if a.samples == 0 || a.dfg_size == 0 {
-        return Err(Error::input("--samples and --dfg-size must be positive"));
-    }
+    harness::report::check_writable(&a.out).map_err(|e| Error::output(&a.out, e))?;
     let gpu = open_gpu(&a.gpu)?;
     let program = Program::compile(Source::shipped())?;
     let bar = indicatif::ProgressBar::new_spinner();

@@ -11,8 +11,10 @@ pub struct CheckArgs {
     /// Check only this kernel (repeatable; default: every kernel the shader defines).
     #[arg(long = "kernel", value_name = "NAME")]
     pub kernels: Vec<String>,
-    /// Random cases per kernel, on top of the hard-case catalog.
-    #[arg(long, default_value_t = harness::driver::MAIN_JOB_CASES)]
+    /// Random cases per kernel, on top of the hard-case catalog: 0 to 10⁹ (batches stream, so
+    /// memory does not grow with it; 10⁹ takes a day here).
+    #[arg(long, default_value_t = harness::driver::MAIN_JOB_CASES,
+          value_parser = crate::count(0, 1_000_000_000))]
     pub cases: usize,
     /// Seed of the random cases: the same seed gives the same cases.
     #[arg(long, default_value_t = 1)]
@@ -36,6 +38,10 @@ pub struct CheckArgs {
 }
 
 pub fn run(a: CheckArgs) -> Result<u8, Error> {
+    // a report that cannot be written is refused before the work, not after it
+    if let Some(dir) = &a.report {
+        report::check_writable(dir).map_err(|e| Error::output(dir, e))?;
+    }
     let program = load_program(&a.shader)?;
     let with_report = a.report.is_some();
     let check = Check::new(&program)?
@@ -100,7 +106,7 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
     });
     spinner.finish_and_clear();
     let report = result?;
-    println!("{}", report::table(&report.kernels));
+    outln!("{}", report::table(&report.kernels));
     if let Some(dir) = &a.report {
         report.write(dir)?;
         eprintln!("report: {}", dir.join("index.html").display());

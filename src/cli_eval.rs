@@ -2,12 +2,13 @@
 
 use crate::{load_program, open_gpu, GpuArgs, ShaderArgs};
 use harness::check::{
-    interpret_with, prepare, reference_value, reflect, VULKAN_MINIMUM_FILTER_PRECISION,
+    interpret_with, prepare, reference_value, reflect, where_unbounded,
+    VULKAN_MINIMUM_FILTER_PRECISION,
 };
 use harness::kernel::{find, registry};
 use harness::Error;
 use std::path::PathBuf;
-use wgsl_cpu::Envelope;
+use wgsl_cpu::{Envelope, Real};
 
 #[derive(Clone, Copy, clap::ValueEnum)]
 pub enum Backend {
@@ -40,6 +41,17 @@ pub struct EvalArgs {
     pub gpu: GpuArgs,
 }
 
+/// The 1-based character column where the `k`th comma-separated cell of `line` starts.
+fn column_of(line: &str, k: usize) -> usize {
+    let start = line
+        .split(',')
+        .take(k)
+        .map(|c| c.chars().count() + 1)
+        .sum::<usize>();
+    let cell = line.split(',').nth(k).unwrap_or("");
+    start + cell.chars().take_while(|c| c.is_whitespace()).count() + 1
+}
+
 /// Parse IN.csv into rows of arguments in the kernel's parameter order.
 pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, Error> {
     let p = path.display();
@@ -56,11 +68,17 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
         )));
     };
     let names: Vec<&str> = header.split(',').map(|s| s.trim()).collect();
-    for n in &names {
+    for (k, n) in names.iter().enumerate() {
+        let at = column_of(header, k);
         if !columns.iter().any(|c| c == n) {
             return Err(Error::input(format!(
-                "{p}:1: unknown column {n:?}; the kernel's parameters are {}",
+                "{p}:1:{at}: unknown column {n:?}; the kernel's parameters are {}",
                 columns.join(",")
+            )));
+        }
+        if names[..k].contains(n) {
+            return Err(Error::input(format!(
+                "{p}:1:{at}: column {n:?} named twice"
             )));
         }
     }
@@ -89,14 +107,22 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
         }
         let mut row = Vec::with_capacity(columns.len());
         for &k in &order {
+            let at = format!("{p}:{}:{}", i + 1, column_of(line, k));
             let v: f32 = cells[k].parse().map_err(|_| {
                 Error::input(format!(
-                    "{p}:{}: column {}: {:?} is not a number",
-                    i + 1,
-                    names[k],
-                    cells[k]
+                    "{at}: column {}: {:?} is not a number",
+                    names[k], cells[k]
                 ))
             })?;
+            // Rust reads a decimal past f32's range as ±inf and one below it as 0: an input
+            // that is not the number written is refused (inf, nan and 0 written as such pass)
+            let exact: f64 = cells[k].parse().unwrap_or(f64::NAN);
+            if v.is_infinite() && exact.is_finite() || v == 0.0 && exact != 0.0 && !exact.is_nan() {
+                return Err(Error::input(format!(
+                    "{at}: column {}: {} is outside f32's range",
+                    names[k], cells[k]
+                )));
+            }
             row.push(v);
         }
         rows.push(row);
@@ -157,9 +183,16 @@ pub fn run(a: EvalArgs) -> Result<u8, Error> {
             }
             for (i, c) in cells.iter_mut().enumerate() {
                 c.extend(point[i * w..(i + 1) * w].iter().map(|x| format!("{x:e}")));
-                for e in &env[i * w..(i + 1) * w] {
+                let env = &env[i * w..(i + 1) * w];
+                for e in env {
                     c.push(format!("{:e}", e.lo));
                     c.push(format!("{:e}", e.hi));
+                }
+                // where WGSL's accuracy rules gave out, for a person to look at
+                if env.iter().any(|e| e.indeterminate()) {
+                    if let Some((at, text)) = where_unbounded(&program, &r, &rows[i], res)? {
+                        eprintln!("row {}: the envelope has no bound from {at}: {text}", i + 1);
+                    }
                 }
             }
         }
@@ -191,7 +224,7 @@ pub fn run(a: EvalArgs) -> Result<u8, Error> {
             harness::report::write_atomic(dir, &name.to_string_lossy(), text.as_bytes())
                 .map_err(|e| Error::input(format!("{}: cannot write: {e}", path.display())))?;
         }
-        None => print!("{text}"),
+        None => out!("{text}"),
     }
     Ok(0)
 }

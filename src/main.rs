@@ -1,6 +1,8 @@
 //! pbrcheck: proves WGSL physically based shading code right, or shows where and by how much it
 //! is wrong.
 
+#[macro_use]
+mod stdout;
 mod bench;
 mod cli_bake;
 mod cli_check;
@@ -54,18 +56,26 @@ enum Command {
     /// error ∫|D_ltc − D V ⟨n·l⟩ / E| (0 perfect, 2 disjoint), measured on directions the fit
     /// did not see.
     FitLtc {
-        /// Entries along each axis.
-        #[arg(long, default_value_t = 16)]
+        /// Entries along each axis, 2 to 128 (128² fits take about as long as 10⁷ checked cases).
+        #[arg(long, default_value_t = 16, value_parser = count(2, 128))]
         size: usize,
-        /// The smallest perceptual roughness (the fitter does not converge much below 0.2).
+        /// The smallest perceptual roughness, in (0, 1) (the fitter does not converge much below
+        /// 0.2; at 0 the lobe is a delta, which no LTC represents).
         #[arg(long, default_value_t = 0.2)]
         r_min: f64,
-        /// Directions per fit.
-        #[arg(long, default_value_t = 1024)]
+        /// Directions per fit, 16 to 65536.
+        #[arg(long, default_value_t = 1024, value_parser = count(16, 1 << 16))]
         samples: usize,
         #[arg(long, value_name = "FILE.csv")]
         out: PathBuf,
     },
+}
+
+/// The parser of a count option: a whole number in `lo..=hi`, anything else refused by clap with
+/// the option's name and the range (exit 2). Each upper limit is stated beside its option: what
+/// the work would need in memory or time past it.
+pub fn count(lo: u64, hi: u64) -> clap::builder::RangedU64ValueParser<usize> {
+    clap::builder::RangedU64ValueParser::<usize>::new().range(lo..=hi)
 }
 
 /// Options every GPU command takes.
@@ -134,9 +144,9 @@ fn main() -> ExitCode {
         } => fit_ltc(size, r_min, samples, &out),
         Command::Kernels => {
             for k in harness::kernel::registry() {
-                println!("{}\n    domain: {}", k.signature(), k.domain.describe);
+                outln!("{}\n    domain: {}", k.signature(), k.domain.describe);
                 if let Some(t) = k.textures_described() {
-                    println!("    textures: {t}");
+                    outln!("    textures: {t}");
                 }
             }
             Ok(0)
@@ -152,10 +162,8 @@ fn main() -> ExitCode {
 }
 
 fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Result<u8, Error> {
-    if size < 2 || !(0.0..1.0).contains(&r_min) || samples < 16 {
-        return Err(Error::input(
-            "--size must be at least 2, --r-min in [0, 1), --samples at least 16",
-        ));
+    if !(r_min > 0.0 && r_min < 1.0) {
+        return Err(Error::input(format!("--r-min {r_min}: must be in (0, 1)")));
     }
     let bar = indicatif::ProgressBar::new_spinner();
     bar.set_message(format!("fitting {size} × {size} LTC entries"));

@@ -1,18 +1,10 @@
 //! The command line as a user meets it: exit codes, messages, files.
 
+mod common;
+
+use common::pbrcheck;
 use std::process::Command;
 
-fn pbrcheck(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
 
 fn tmp(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!("pbrcheck-cli-{}", std::process::id()));
@@ -77,12 +69,36 @@ fn a_users_wrong_shader_fails_the_check_with_exit_1() {
         "mine.wgsl",
         "const PI: f32 = 3.14159265;\nfn D_GGX(NoH: f32, a: f32) -> f32 {\n    let a2 = a * a;\n    let f = (NoH * a2 - NoH) * NoH + 1.0;\n    return a2 / (f * f);\n}\n",
     );
-    let (code, out, err) = pbrcheck(&["check", "--shader", &wgsl, "--cases", "2000"]);
+    let dir = std::env::temp_dir().join(format!("pbrcheck-mine-{}", std::process::id()));
+    let d = dir.to_string_lossy().to_string();
+    let (code, out, err) = pbrcheck(&[
+        "check", "--shader", &wgsl, "--cases", "2000", "--report", &d,
+    ]);
     assert_eq!(code, 1, "{out}{err}");
     assert!(
         out.contains("D_GGX") && out.contains("FAIL") && out.contains("correctness"),
         "{out}"
     );
+    // the report's reproduce command evaluates the user's file, not the shipped library, and a
+    // case that fails several verdicts is listed once
+    let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    assert!(
+        index.contains(&format!("--input worst-D_GGX.csv --shader {wgsl}")),
+        "{index}"
+    );
+    let rows: Vec<&str> = index.split("<tr><td class=l>[").skip(1).collect();
+    let mut unique = rows.clone();
+    unique.sort();
+    unique.dedup();
+    assert!(
+        !rows.is_empty() && unique.len() == rows.len(),
+        "{} rows, {} unique",
+        rows.len(),
+        unique.len()
+    );
+    let junit = std::fs::read_to_string(dir.join("junit.xml")).unwrap();
+    assert!(junit.contains("failures=\"1\""), "{junit}");
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -231,11 +247,17 @@ fn bake_writes_exr_and_png_and_rejects_bad_input() {
     let sky = images::read(&out.join("skybox.exr")).unwrap();
     assert_eq!((sky.width, sky.height), (512, 256));
     assert!(sky.rgb.iter().flatten().all(|&x| x.is_finite() && x >= 0.0));
-    // the DFG table reads back as EXR at its size, every texel an albedo share in [0, 1.01]
-    // (Burley's renormalized albedo exceeds 1 by up to 0.6% at grazing views)
+    // the DFG table reads back as EXR at its size, every texel an albedo share in [0, 1.031]:
+    // Burley's renormalized albedo exceeds 1 at grazing views of rough surfaces, by 3.0% at
+    // ⟨n·v⟩ = 0.001 and r = 1 (cpu_ref/tests/physics.rs), more than anywhere the table holds
+    // (its first column is ⟨n·v⟩ = 1/16², where it is 1.026)
     let dfg = images::read(&out.join("dfg.exr")).unwrap();
     assert_eq!((dfg.width, dfg.height), (16, 16));
-    assert!(dfg.rgb.iter().flatten().all(|&x| (0.0..=1.01).contains(&x)));
+    assert!(dfg
+        .rgb
+        .iter()
+        .flatten()
+        .all(|&x| (0.0..=1.031).contains(&x)));
     // level 0 is the environment itself: 6 faces of 16 px side by side
     let level0 = images::read(&out.join("prefiltered-0.exr")).unwrap();
     assert_eq!((level0.width, level0.height), (96, 16));

@@ -262,3 +262,101 @@ fn frostbite_listing_arithmetic_for_burley_cancels_at_grazing() {
     let s = check_cases(find("Fd_Burley").unwrap(), common::shipped(), gpu, &grazing).unwrap();
     assert!(s.pass(), "the binomial form should not");
 }
+
+/// One kernel's cases of the catalog whose envelope has no bound while the WGSL's mathematics
+/// has one (every component of its tight interval finite): inputs where the function is
+/// defined and WGSL's accuracy rules still give out. With the first such case's first
+/// operation without a bound (`where_unbounded`).
+struct Unbounded {
+    kernel: &'static str,
+    cases: usize,
+    unbounded: usize,
+    first: String,
+}
+
+fn unbounded_on_the_catalog() -> Vec<Unbounded> {
+    use harness::check::{
+        arguments, interpret_with, reflect, where_unbounded, VULKAN_MINIMUM_FILTER_PRECISION,
+    };
+    use wgsl_cpu::{Envelope, Interval, Real};
+    let program = common::shipped();
+    let cases = catalog();
+    let mut rows = Vec::new();
+    for k in registry() {
+        let r = reflect(&k, program).unwrap();
+        let textures = k.textures().unwrap();
+        let resources = textures
+            .as_ref()
+            .map(|t| t.resources(VULKAN_MINIMUM_FILTER_PRECISION));
+        let res = resources.as_ref();
+        let a = arguments(&k, &cases);
+        let (si, so) = (k.in_stride(), k.out_stride());
+        let n = a.args.len().checked_div(si).unwrap_or(1);
+        let env = interpret_with::<Envelope>(program, &r, &a.args, n, res).unwrap();
+        let math = interpret_with::<Interval>(program, &r, &a.args, n, res).unwrap();
+        let mut unbounded = 0;
+        let mut first = String::new();
+        for i in 0..n {
+            let c = i * so..(i + 1) * so;
+            let ordinary = math[c.clone()].iter().all(|m| !m.indeterminate());
+            if ordinary && env[c].iter().any(|e| e.indeterminate()) {
+                if unbounded == 0 {
+                    let row = &a.args[i * si..(i + 1) * si];
+                    eprintln!(
+                        "{}: unbounded at args {row:?}: envelope {:?}, interval {:?}",
+                        k.name,
+                        &env[i * so..(i + 1) * so],
+                        &math[i * so..(i + 1) * so]
+                    );
+                    first = match where_unbounded(program, &r, row, res).unwrap() {
+                        Some((at, text)) => format!(
+                            "{}:{} `{}`",
+                            at.file.file_name().unwrap().to_string_lossy(),
+                            at.line,
+                            text.split_whitespace().collect::<Vec<_>>().join(" ")
+                        ),
+                        None => "?".into(),
+                    };
+                }
+                unbounded += 1;
+            }
+        }
+        if unbounded > 0 {
+            rows.push(Unbounded {
+                kernel: k.name,
+                cases: n,
+                unbounded,
+                first,
+            });
+        }
+    }
+    rows
+}
+
+/// The catalog's ordinary points where an envelope is unbounded are exactly those
+/// docs/FINDINGS.md lists ("Where WGSL gives no bound"): the same kernels, counts and first
+/// operations. When the code changes them, this fails and prints the table as it now is.
+#[test]
+fn the_unbounded_envelopes_at_ordinary_points_are_the_ones_the_findings_list() {
+    let rows = unbounded_on_the_catalog();
+    let mut table = String::from(
+        "| kernel | catalog cases | unbounded, mathematics bounded | first operation without a bound |\n| --- | ---: | ---: | --- |\n",
+    );
+    for r in &rows {
+        table.push_str(&format!(
+            "| {} | {} | {} | {} |\n",
+            r.kernel, r.cases, r.unbounded, r.first
+        ));
+    }
+    let findings = std::fs::read_to_string("docs/FINDINGS.md").unwrap();
+    let (begin, end) = ("<!-- unbounded-table -->\n", "<!-- end unbounded-table -->");
+    let published = findings
+        .split_once(begin)
+        .and_then(|(_, rest)| rest.split_once(end))
+        .map(|(t, _)| t)
+        .expect("docs/FINDINGS.md holds the unbounded-envelope table between its markers");
+    assert_eq!(
+        published, table,
+        "docs/FINDINGS.md's table of unbounded envelopes is not what the code gives now:\n{table}"
+    );
+}

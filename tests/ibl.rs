@@ -312,7 +312,7 @@ fn the_dfg_table_on_the_gpu_matches_its_twin_and_its_envelope() {
     let mut worst = 0.0f64;
     for (k, (g, c)) in gpu.texels.iter().zip(&cpu.texels).enumerate() {
         let (NoV, r) =
-            DfgTable::texel_centre(DFG_SIZE, DfgAxis::Roughness, k % DFG_SIZE, k / DFG_SIZE);
+            DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, k % DFG_SIZE, k / DFG_SIZE);
         for ch in 0..3 {
             // An absolute floor for texels whose value is ~0: the smallest normal's worth.
             let bound = dfg_f32_bound(*c, ch, N) + f32::MIN_POSITIVE as f64;
@@ -344,7 +344,7 @@ fn the_dfg_table_on_the_gpu_matches_its_twin_and_its_envelope() {
     let args: Vec<f32> = picks
         .iter()
         .flat_map(|&(i, j)| {
-            let (NoV, r) = DfgTable::texel_centre(DFG_SIZE, DfgAxis::Roughness, i, j);
+            let (NoV, r) = DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, i, j);
             [NoV as f32, r as f32, N as f32]
         })
         .collect();
@@ -375,7 +375,7 @@ fn the_dfg_table_on_the_gpu_matches_its_twin_and_its_envelope() {
 /// roughly as 1/N, so I₁₆₃₈₄'s is about a quarter of I₄₀₉₆'s). Not |I₁₀₂₄ − I₄₀₉₆| alone: two
 /// Hammersley sums can coincide by chance at one texel while both are off.
 fn table_error(i: usize, j: usize, channels: &[usize]) -> f64 {
-    let (NoV, r) = DfgTable::texel_centre(DFG_SIZE, DfgAxis::Roughness, i, j);
+    let (NoV, r) = DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, i, j);
     let (NoV, r) = (NoV as f32 as f64, r as f32 as f64);
     let at = |n: f64| {
         let v = cpu_ref::ibl_bake::dfg_integrals(NoV, r, n).to_array();
@@ -394,26 +394,20 @@ fn table_error(i: usize, j: usize, channels: &[usize]) -> f64 {
 const TRUTH_POINTS: usize = 256;
 
 /// DFG1 + DFG2 is the specular albedo with F = 1, and the third channel the Burley albedo: the
-/// table's texel centres against the quadratures of `truth::albedo`, within the truth's own
-/// refinement error plus `table_error`.
-///
-/// The domain is where the truth can be trusted, not the bake: `specular_albedo` is a tensor
-/// grid in (⟨n·l⟩, φ), which resolves a lobe of width ~α = r² only where its spacing is finer
-/// than that (and more so at grazing view, where the lobe crowds against the horizon); at
-/// r = 0.11 its 2 × 256 nodes leave it off by ×20 and beyond its own error estimate. So:
-/// r ≥ 0.35, and ⟨n·v⟩ ≥ 0.15 below r = 0.6 (≥ 0.078, the third texel centre, above), and each
-/// truth used must have converged to 1e-3 (below the bake's own quadrature error), so that the
-/// tolerance is never vacuous.
+/// table's texels against the quadratures of `truth::albedo`, within the truth's own refinement
+/// error plus `table_error`, over the whole table (every third column of every fourth row, the
+/// last row and column included): the lobe's albedo is one quantity computed in two places, the
+/// split sum's bake (the shader's twin, Hammersley points) and the truth (a tensor rule over the
+/// visible-normal map), and each states its error. Each truth used must have converged to 1e-3
+/// (below the bake's own quadrature error), so that the tolerance is never vacuous.
 #[test]
 fn the_dfg_table_agrees_with_the_albedo_quadratures() {
     let t = table();
     let (mut worst_s, mut worst_d, mut count) = (0.0f64, 0.0f64, 0);
-    for j in (11..DFG_SIZE).step_by(4) {
-        for i in (2..DFG_SIZE).step_by(3) {
-            let (NoV, r) = DfgTable::texel_centre(DFG_SIZE, DfgAxis::Roughness, i, j);
-            if r < 0.35 || (NoV < 0.15 && r < 0.6) {
-                continue;
-            }
+    let every = |step: usize| (0..DFG_SIZE).step_by(step).chain([DFG_SIZE - 1]);
+    for j in every(4) {
+        for i in every(3) {
+            let (NoV, r) = DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, i, j);
             count += 1;
             // The GPU got NoV and r as f32; the truth takes the same values.
             let (NoV, r) = (NoV as f32 as f64, r as f32 as f64);
@@ -453,7 +447,7 @@ fn the_dfg_table_agrees_with_the_albedo_quadratures() {
             );
         }
     }
-    assert!(count >= 50, "only {count} texels checked");
+    assert!(count >= 100, "only {count} texels checked");
     eprintln!(
         "DFG vs truth ({count} texels): worst error / tolerance: specular {worst_s:.3}, Burley {worst_d:.3}"
     );
@@ -481,7 +475,7 @@ fn the_split_sum_passes_the_white_furnace() {
         (6, 3),
         (2, 16),
     ] {
-        let (NoV, r) = DfgTable::texel_centre(DFG_SIZE, DfgAxis::Roughness, i, j);
+        let (NoV, r) = DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, i, j);
         let (NoV, r) = (NoV as f32 as f64, r as f32 as f64);
         let k = j * DFG_SIZE + i;
         let split = t.texels[k][0] as f64 + t.texels[k][1] as f64;
@@ -528,7 +522,6 @@ fn the_run_time_split_sum_is_finite_and_inside_its_envelope_at_the_hard_cases() 
     use harness::gpu::texture::Bound;
     use harness::gpu::wrapper::compile_wrapper;
     use wgsl_cpu::interp::Resources;
-    use wgsl_cpu::texture::texture2d::Texture2d;
     let gpu = common::gpu();
     let p = common::shipped();
     let table = table().texture();
@@ -591,7 +584,7 @@ fn the_run_time_split_sum_is_finite_and_inside_its_envelope_at_the_hard_cases() 
             let out = gpu.run_with(&k, &args, count, &bound);
             let e = interpret_with::<Envelope>(p, &r, &args, count, Some(&res)).unwrap();
             for (i, (a, NoV, rough)) in cases.iter().enumerate() {
-                let albedo = Texture2d::sample(&table, *NoV, *rough);
+                let albedo = cpu_ref::ibl::dfg_lookup(&table, *NoV, *rough);
                 for c in 0..3 {
                     let (g, env_c) = (out[i * 3 + c] as f64, e[i * 3 + c]);
                     let at = format!("{kernel} on {env_name}, n·v {NoV}, r {rough}, args {a:?}");
@@ -1058,4 +1051,22 @@ fn the_skybox_shows_each_face_where_the_camera_looks() {
     assert_eq!(img[4], colour(2), "top");
     assert_eq!(img[8 * iw + 4], colour(3), "bottom");
     assert_eq!(img[4 * iw + 4], colour(5), "centre");
+}
+
+/// The table's last row is r = 1 and its last column ⟨n·v⟩ = 1: a lookup there reads those texels
+/// alone, unblended with the row or column before (with texels at (i + ½)/size, a lookup at r = 1
+/// read r = 1 − 1/(2 size), 3–5e-3 off in DFG1 + DFG2). That they hold the integrals there is
+/// `the_dfg_table_agrees_with_the_albedo_quadratures`, whose texels include the last row and
+/// column; what the edges cost is `pbrcheck bench ibl`'s edge table (docs/FINDINGS.md).
+#[test]
+fn the_dfg_lookup_reads_the_last_row_at_r_one_and_the_last_column_at_normal_view() {
+    let t = table();
+    let last = DFG_SIZE - 1;
+    let texel = |i: usize, j: usize| t.texels[j * DFG_SIZE + i].map(f64::from);
+    for k in 0..DFG_SIZE {
+        let (NoV, r) = DfgTable::texel_point(DFG_SIZE, DfgAxis::Roughness, k, k);
+        assert_eq!(t.lookup(NoV, 1.0), texel(k, last), "r = 1, ⟨n·v⟩ = {NoV}");
+        assert_eq!(t.lookup(1.0, r), texel(last, k), "⟨n·v⟩ = 1, r = {r}");
+    }
+    assert_eq!(t.lookup(1.0, 1.0), texel(last, last));
 }

@@ -173,3 +173,35 @@ fn a_chain_in_any_order_stays_inside_the_envelope() {
         }
     }
 }
+
+#[test]
+fn a_pointer_parameter_reads_and_writes_the_callers_variable() {
+    // `square_into` has no variable of its own and `twice_plus` one: both must reach the
+    // caller's `a2` and `v`, not a variable of their own frame by the same number.
+    let p = program(
+        "fn square_into(x: f32, out: ptr<function, f32>) {
+            *out = x * x;
+        }
+        fn twice_plus(p: ptr<function, vec2<f32>>, s: f32) -> f32 {
+            var t = 2.0;
+            (*p).y = (*p).x * t + s;
+            return (*p).y;
+        }
+        fn f(x: f32) -> f32 {
+            var unused = 7.0;
+            var a2: f32;
+            square_into(x, &a2);
+            var v = vec2<f32>(a2, 0.0);
+            let r = twice_plus(&v, 1.0);
+            return v.y + r + a2 + unused * 0.0;
+        }",
+    );
+    let r = p.reflect("f").unwrap();
+    let xs = [0.5f32, 3.0];
+    let got = interpret::<f64>(&p, &r, &xs, 2).unwrap();
+    for (i, &x) in xs.iter().enumerate() {
+        let a2 = (x * x) as f64;
+        let y = 2.0 * a2 + 1.0;
+        assert_eq!(got[i], y + y + a2, "x = {x}");
+    }
+}

@@ -139,8 +139,8 @@ fn shrinking_ends_at_one_failing_parameter_set() {
 fn the_dfg_table_read_with_its_axes_swapped_fails() {
     let s = run_mutant(
         "ibl.wgsl",
-        "clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge)",
-        "clamp(vec2<f32>(perceptual_roughness, NoV), edge, 1.0 - edge)",
+        "clamp(c - half_texel, half_texel, 1.0 - half_texel)",
+        "clamp(c.yx - half_texel, half_texel, 1.0 - half_texel)",
         "dfg_lookup",
     );
     assert_incorrect(&s, "DFG read at (r, ⟨n·v⟩)");
@@ -152,11 +152,36 @@ fn the_dfg_table_read_without_its_clamp_fails() {
     // coordinates as a repeating sampler would: ⟨n·v⟩ = −0.1 then reads near the far edge.
     let s = run_mutant(
         "ibl.wgsl",
-        "clamp(vec2<f32>(NoV, perceptual_roughness), edge, 1.0 - edge)",
-        "fract(vec2<f32>(NoV, perceptual_roughness))",
+        "clamp(c - half_texel, half_texel, 1.0 - half_texel)",
+        "fract(c - half_texel)",
         "dfg_lookup",
     );
     assert_incorrect(&s, "DFG read without the clamp");
+}
+
+#[test]
+fn the_dfg_table_read_as_if_its_texels_were_at_their_centres_fails() {
+    // The table's texel k holds (k + 1)/size: a lookup without the half-texel shift reads
+    // (k + ½)/size there, as the old layout did, half a texel off everywhere.
+    let s = run_mutant(
+        "ibl.wgsl",
+        "clamp(c - half_texel, half_texel, 1.0 - half_texel)",
+        "clamp(c, half_texel, 1.0 - half_texel)",
+        "dfg_lookup",
+    );
+    assert_incorrect(&s, "DFG read at texel centres");
+}
+
+#[test]
+fn the_dfg_table_read_linear_in_n_dot_v_fails() {
+    // Its ⟨n·v⟩ axis is spaced in √⟨n·v⟩: read linearly, every column but the last is misread.
+    let s = run_mutant(
+        "ibl.wgsl",
+        "let c = vec2<f32>(sqrt(max(NoV, 0.0)), perceptual_roughness);",
+        "let c = vec2<f32>(max(NoV, 0.0), perceptual_roughness);",
+        "dfg_lookup",
+    );
+    assert_incorrect(&s, "DFG read linear in ⟨n·v⟩");
 }
 
 #[test]

@@ -85,11 +85,14 @@ pub fn irradiance_sh9<R: Real>(
 
 // ---------------------------------------------------------------- with the baked textures (f64)
 
-/// The table's bilinear interpolant at (max(⟨n·v⟩, 0), r), clamp-to-edge: the table's
-/// (DFG1, DFG2, Burley albedo), linear in ⟨n·v⟩ and r between texel centres and constant beyond
-/// the outer ones.
+/// The table's (DFG1, DFG2, Burley albedo) at (⟨n·v⟩, r): its texel (i, j) holds the point
+/// ⟨n·v⟩ = ((i + 1)/size)², r = (j + 1)/size, so in (√⟨n·v⟩, r) the bilinear interpolant of the
+/// texels between those points, and beyond the outer ones the edge texels (⟨n·v⟩ below
+/// 1/size², a normal facing away from v included, reads the first column).
 pub fn dfg_lookup(dfg: &Texture2d, NoV: f64, perceptual_roughness: f64) -> [f64; 3] {
-    dfg.sample(NoV.max(0.0), perceptual_roughness)
+    // texel k's centre is texture coordinate (k + ½)/size, its point (k + 1)/size
+    let (du, dv) = (0.5 / dfg.width as f64, 0.5 / dfg.height as f64);
+    dfg.sample(NoV.max(0.0).sqrt() - du, perceptual_roughness - dv)
 }
 
 /// LD in direction `d` at the lod of roughness r, times f0 DFG1 + f90 DFG2 at (⟨n·v⟩, r).

@@ -220,7 +220,7 @@ impl LtcTable {
                     for i in (0..size).rev() {
                         let r = probe.roughness(i);
                         let a = r * r;
-                        let albedo = specular_albedo(r, mu, 96).value;
+                        let albedo = specular_albedo(r, mu, 128).value;
                         let smp = fit_samples(v, a, samples, (i * size + j) as u64);
                         let tgt: Vec<f64> =
                             smp.iter().map(|(l, _)| target(v, *l, a, albedo)).collect();

@@ -142,3 +142,72 @@ fn known_values_of_the_small_functions() {
     assert!((D_GGX(0.3f64, 1.0) - std::f64::consts::FRAC_1_PI).abs() < 1e-15);
     let _ = Real::sqrt(4.0f64);
 }
+
+/// The lobe's albedo E(r, ⟨n·v⟩) (F = 1) is one quantity the project computes in two places: the
+/// truth's tensor rule over the visible-normal map (`specular_albedo`, which the LTC fit
+/// normalizes by) and the split sum's bake, DFG1 + DFG2 (`dfg_integrals`, the shader's twin, on
+/// Hammersley points). Each states its error: the rule its refinement difference, the bake
+/// |I₁₀₂₄ − I₆₅₅₃₆| + |I₁₆₃₈₄ − I₆₅₅₃₆| (a low-discrepancy rule's error falls about as 1/N, so
+/// the second term stands for I₆₅₅₃₆'s own; with I₄₀₉₆ and I₁₆₃₈₄ instead, two sums that agree
+/// by chance understate the first). They agree within the sum, on sharp lobes at
+/// grazing view too, where a grid in (⟨n·l⟩, φ) had missed the lobe (0.36 for 0.9 at r = 0.2,
+/// ⟨n·v⟩ = 0.03); the truth must have converged to 1e-3 so that the tolerance is not vacuous.
+#[test]
+fn the_lobe_albedo_agrees_between_the_truth_and_the_dfg_bake() {
+    use cpu_ref::ibl_bake::dfg_integrals;
+    let dfg = |r: f64, mu: f64, n: f64| {
+        let v = dfg_integrals(mu, r, n);
+        v.x + v.y
+    };
+    let mut worst = 0.0f64;
+    for &r in &[0.05, 0.1, 0.2, 0.3, 0.45, 0.6, 0.8, 1.0] {
+        for &mu in &[0.01, 0.03, 0.1, 0.3, 0.6, 1.0] {
+            let s = specular_albedo(r, mu, 128);
+            assert!(
+                s.error <= 1e-3,
+                "r {r} μ {mu}: the truth has not converged: {s:?}"
+            );
+            let (d1, d16, d64) = (dfg(r, mu, 1024.0), dfg(r, mu, 16384.0), dfg(r, mu, 65536.0));
+            let tol = s.error + (d1 - d64).abs() + (d16 - d64).abs();
+            let e = (d1 - s.value).abs();
+            worst = worst.max(e / tol);
+            assert!(
+                e <= tol,
+                "r {r} μ {mu}: DFG1 + DFG2 {d1} against the albedo {} ± {}; tolerance {tol}",
+                s.value,
+                s.error
+            );
+        }
+    }
+    // the case the old grid got wrong
+    let s = specular_albedo(0.2, 0.03, 128);
+    assert!(s.value > 0.85, "{s:?}");
+    eprintln!("lobe albedo, truth against the DFG bake: worst error / tolerance {worst:.3}");
+}
+
+/// The LTC table's albedo column, the norm its fits and the LTC specular are scaled by, is the
+/// lobe's albedo of the test above: it agrees with the DFG bake's DFG1 + DFG2 within the same
+/// tolerance at every entry, the sharp lobes at grazing view included.
+#[test]
+fn the_ltc_tables_albedo_is_the_lobes() {
+    use cpu_ref::ibl_bake::dfg_integrals;
+    use cpu_ref::ltc::LtcTable;
+    let t = LtcTable::fit(8, 0.2, 64, 5);
+    for i in 0..t.size {
+        for j in 0..t.size {
+            let (r, mu) = (t.roughness(i), t.cos_view(j));
+            let dfg = |n: f64| {
+                let v = dfg_integrals(mu, r, n);
+                v.x + v.y
+            };
+            let s = specular_albedo(r, mu, 128);
+            let (d1, d16, d64) = (dfg(1024.0), dfg(16384.0), dfg(65536.0));
+            let tol = s.error + (d1 - d64).abs() + (d16 - d64).abs();
+            let albedo = t.albedo[i * t.size + j];
+            assert!(
+                (albedo - d1).abs() <= tol,
+                "entry (r {r}, μ {mu}): albedo {albedo}, DFG1 + DFG2 {d1}; tolerance {tol}"
+            );
+        }
+    }
+}

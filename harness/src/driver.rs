@@ -233,6 +233,7 @@ impl<'p> Check<'p> {
             adapter: gpu.report(),
             command: self.command.clone(),
             seed: self.seed,
+            shader_flags: self.program.source.shader_flags(),
         })
     }
 
@@ -320,6 +321,9 @@ pub struct Report {
     pub adapter: AdapterReport,
     pub command: String,
     pub seed: u64,
+    /// The `--shader` flags of the program checked (none for the shipped library), for the
+    /// commands that reproduce a case.
+    pub shader_flags: String,
 }
 
 impl Report {
@@ -346,6 +350,7 @@ impl Report {
     /// index.html, summary.json, junit.xml and the worst cases' CSVs, into `dir`.
     pub fn write(&self, dir: &Path) -> Result<(), Error> {
         let extras = Extras {
+            shader_flags: &self.shader_flags,
             bakes: &self.bakes,
             lights: self.lights.as_ref(),
             ibl: self.ibl.as_ref(),

@@ -21,3 +21,16 @@ pub fn shipped() -> &'static Program {
     static P: OnceLock<Program> = OnceLock::new();
     P.get_or_init(|| Program::compile(Source::shipped()).expect("shipped shaders compile"))
 }
+
+/// Run the pbrcheck binary: its exit code (-1 for a signal), standard output and error.
+pub fn pbrcheck(args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}

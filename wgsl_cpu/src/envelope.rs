@@ -228,35 +228,40 @@ impl Real for Envelope {
         let absolute = self.unary(Acc::Abs(6.77e-5), |i| iv::dec(i, f64::acos));
         inherited.worse(absolute)
     }
-    /// The worse of absolute 6.77e-5 and inherited from atan2(x, sqrt(1 − x·x)).
+    /// The worse of absolute 6.81e-5 and inherited from atan2(x, sqrt(1 − x·x)).
     fn asin(self) -> Self {
         if iv::indet(self.i()) || self.lo < -1.0 || self.hi > 1.0 {
             return Self::INDETERMINATE;
         }
         let one = Envelope::from_f32(1.0);
         let inherited = self.atan2((one - self * self).sqrt());
-        let absolute = self.unary(Acc::Abs(6.77e-5), |i| iv::inc(i, f64::asin));
+        let absolute = self.unary(Acc::Abs(6.81e-5), |i| iv::inc(i, f64::asin));
         inherited.worse(absolute)
     }
     /// 4096 ULP.
     fn atan(self) -> Self {
         self.unary(Acc::Ulp(4096.0), |i| iv::inc(i, f64::atan))
     }
-    /// 4096 ULP for |x| in [2⁻¹²⁶, 2¹²⁶], y finite and normal.
+    /// 4096 ULP for |x| in [2⁻¹²⁶, 2¹²⁶], y finite and normal; no bound elsewhere, y = 0 included
+    /// (as the WebGPU CTS reads it: atan2 outside that domain accepts any value), so that acos
+    /// and asin, which inherit from it, have none at 0 and ±1 either.
     fn atan2(self, x: Self) -> Self {
         if iv::indet(self.i()) || iv::indet(x.i()) {
             return Self::INDETERMINATE;
         }
-        let (xl, xh) = x.ftz();
-        let min_abs_x = if xl <= 0.0 && xh >= 0.0 {
-            0.0
-        } else {
-            xl.abs().min(xh.abs())
+        let nearest = |(l, h): iv::I| {
+            if l <= 0.0 && h >= 0.0 {
+                0.0
+            } else {
+                l.abs().min(h.abs())
+            }
         };
-        if min_abs_x < 2f64.powi(-126) || x.max_abs() > 2f64.powi(126) {
+        let (x_ends, y_ends) = (x.ftz(), self.ftz());
+        let normal_y = nearest(y_ends) >= F32_TINY;
+        if nearest(x_ends) < F32_TINY || x.max_abs() > 2f64.powi(126) || !normal_y {
             return Self::INDETERMINATE;
         }
-        Self::round(iv::atan2(self.ftz(), (xl, xh)), Acc::Ulp(4096.0))
+        Self::round(iv::atan2(y_ends, x_ends), Acc::Ulp(4096.0))
     }
     /// abs, min and max return one of their flushed operands' ends, which are f32 values, in
     /// range, and neither a positive subnormal lower end nor a negative subnormal upper end

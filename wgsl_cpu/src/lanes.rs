@@ -54,15 +54,45 @@ thread_local! {
     static FORCED: std::cell::Cell<Option<Isa>> = const { std::cell::Cell::new(None) };
 }
 
-/// The instruction set this thread's loops run on: the CPU's widest, or one no wider that a test
-/// asked for with [`on`].
+/// The widest instruction set any thread may use ([`limit`]): 0 any, 1 AVX2, 2 portable.
+static LIMIT: std::sync::atomic::AtomicU8 = std::sync::atomic::AtomicU8::new(0);
+
+impl Isa {
+    /// Its place from the widest, 0 to 2.
+    fn rank(self) -> u8 {
+        match self {
+            Isa::Avx512 => 0,
+            Isa::Avx2 => 1,
+            Isa::Portable => 2,
+        }
+    }
+    /// The name `--isa` takes and the JSON gives.
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Portable => "baseline",
+        }
+    }
+}
+
+/// Every thread's loops, from now on, no wider than `isa` (or the widest below it that the CPU
+/// has): so that each path can be measured on one machine, side by side.
+pub fn limit(isa: Isa) {
+    LIMIT.store(isa.rank(), std::sync::atomic::Ordering::Relaxed);
+}
+
+/// The instruction set this thread's loops run on: the CPU's widest, or one no wider that
+/// [`limit`] or (for this thread) [`on`] asked for.
 #[inline]
 pub fn current() -> Isa {
     let best = isa();
-    match FORCED.with(|f| f.get()) {
-        Some(Isa::Portable) => Isa::Portable,
-        Some(Isa::Avx2) if best != Isa::Portable => Isa::Avx2,
-        _ => best,
+    let cap = LIMIT.load(std::sync::atomic::Ordering::Relaxed);
+    let forced = FORCED.with(|f| f.get()).map_or(0, Isa::rank);
+    match best.rank().max(cap).max(forced) {
+        0 => Isa::Avx512,
+        1 => Isa::Avx2,
+        _ => Isa::Portable,
     }
 }
 

@@ -32,13 +32,15 @@ pub fn gauss_legendre_01(n: usize) -> Vec<(f64, f64)> {
 #[derive(Clone, Copy, Debug)]
 pub struct Estimate {
     pub value: f64,
-    /// |I(2n) − I(n)|: the refinement difference, an upper estimate of the error of I(2n) for a
-    /// rule that converges.
+    /// |I(2n) − I(n)| + |I(n) − I(n/2)|: the refinement differences over two levels, an upper
+    /// estimate of the error of I(2n) for a rule that converges. (One level alone can agree by
+    /// chance: on an integrand with a kink, as the specular lobe's at the horizon, I(192) and
+    /// I(96) met within 1.5e-7 while both were 1.8e-6 off.)
     pub error: f64,
 }
 
 /// ∫∫ f(u, w) du dw over [0, 1]², Gauss–Legendre in u and the periodic trapezoid rule in w (which
-/// converges geometrically for smooth periodic integrands), at n and 2n nodes per axis.
+/// converges geometrically for smooth periodic integrands), at n/2, n and 2n nodes per axis.
 pub fn integrate_unit_square(n: usize, f: impl Fn(f64, f64) -> f64) -> Estimate {
     let rule = |n: usize| {
         let gl = gauss_legendre_01(n);
@@ -51,11 +53,10 @@ pub fn integrate_unit_square(n: usize, f: impl Fn(f64, f64) -> f64) -> Estimate 
         }
         s
     };
-    let coarse = rule(n);
-    let fine = rule(2 * n);
+    let (coarsest, coarse, fine) = (rule((n / 2).max(1)), rule(n), rule(2 * n));
     Estimate {
         value: fine,
-        error: (fine - coarse).abs(),
+        error: (fine - coarse).abs() + (coarse - coarsest).abs(),
     }
 }
 

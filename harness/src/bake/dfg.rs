@@ -24,9 +24,12 @@ pub enum DfgAxis {
     Alpha,
 }
 
-/// The split sum's table: texel (i, j) holds (DFG1, DFG2, Burley albedo) at ⟨n·v⟩ and roughness
-/// coordinates (i + ½)/size and (j + ½)/size (texel centres, where a bilinear fetch returns the
-/// texel exactly).
+/// The split sum's table: texel (i, j) holds (DFG1, DFG2, Burley albedo) at ⟨n·v⟩ = ((i + 1)/size)²
+/// and roughness coordinate (j + 1)/size. Its coordinates are √⟨n·v⟩ and r, evenly spaced: √⟨n·v⟩
+/// spends texels where the integrals change fastest, at grazing view, and the last row and column
+/// hold r = 1 and ⟨n·v⟩ = 1 exactly, so a lookup there reads one texel, unblended. The first ones
+/// hold the smallest coordinates, 1/size, that a lookup reads (below, it clamps to them).
+/// `pbrcheck bench ibl` measures the error inside and along all four edges (docs/FINDINGS.md).
 #[derive(Clone, Debug)]
 pub struct DfgTable {
     pub size: usize,
@@ -36,28 +39,33 @@ pub struct DfgTable {
 }
 
 impl DfgTable {
-    /// (⟨n·v⟩, r) at the centre of texel (i, j).
-    pub fn texel_centre(size: usize, axis: DfgAxis, i: usize, j: usize) -> (f64, f64) {
-        let c = |k: usize| (k as f64 + 0.5) / size as f64;
+    /// The (⟨n·v⟩, r) texel (i, j) holds.
+    pub fn texel_point(size: usize, axis: DfgAxis, i: usize, j: usize) -> (f64, f64) {
+        let c = |k: usize| (k as f64 + 1.0) / size as f64;
         let r = match axis {
             DfgAxis::Roughness => c(j),
             DfgAxis::Alpha => c(j).sqrt(),
         };
-        (c(i), r)
+        (c(i) * c(i), r)
     }
 
-    /// The table's texture coordinates of (⟨n·v⟩, r).
+    /// The table's coordinates of (⟨n·v⟩, r): what its texels are spaced evenly in (√⟨n·v⟩, and
+    /// r or α).
     pub fn coordinates(axis: DfgAxis, NoV: f64, r: f64) -> (f64, f64) {
+        let u = NoV.max(0.0).sqrt();
         match axis {
-            DfgAxis::Roughness => (NoV, r),
-            DfgAxis::Alpha => (NoV, r * r),
+            DfgAxis::Roughness => (u, r),
+            DfgAxis::Alpha => (u, r * r),
         }
     }
 
-    /// A bilinear fetch at (⟨n·v⟩, r) with clamp-to-edge addressing, as a GPU sampler returns it.
+    /// A bilinear fetch at (⟨n·v⟩, r) as `dfg_lookup` makes it (shaders/ibl.wgsl): the texture
+    /// coordinate of coordinate c is c − 1/(2 size), so that c = (k + 1)/size falls on texel k's
+    /// centre; clamp-to-edge beyond the outer texels.
     pub fn lookup(&self, NoV: f64, r: f64) -> [f64; 3] {
         let (u, v) = Self::coordinates(self.axis, NoV, r);
-        texture2d::bilinear(self.size, self.size, &self.texels, u, v)
+        let half = 0.5 / self.size as f64;
+        texture2d::bilinear(self.size, self.size, &self.texels, u - half, v - half)
     }
 
     /// The table as the texture a shader samples (row j holds roughness coordinate j).
@@ -68,13 +76,13 @@ impl DfgTable {
     fn arguments(size: usize, axis: DfgAxis, samples: u32) -> Vec<[f64; 3]> {
         (0..size * size)
             .map(|k| {
-                let (NoV, r) = Self::texel_centre(size, axis, k % size, k / size);
+                let (NoV, r) = Self::texel_point(size, axis, k % size, k / size);
                 [NoV, r, samples as f64]
             })
             .collect()
     }
 
-    /// The table baked on the GPU: `dfg_integrals` at every texel centre.
+    /// The table baked on the GPU: `dfg_integrals` at every texel's point.
     pub fn bake_gpu(
         gpu: &Gpu,
         program: &Program,

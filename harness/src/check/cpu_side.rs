@@ -4,7 +4,7 @@
 use super::chunks::{write_into, CPU_CHUNK};
 use crate::kernel::Kernel;
 use crate::shader::{Program, Reflected, Ty};
-use crate::Error;
+use crate::{Error, Location};
 use rayon::prelude::*;
 use wgsl_cpu::interp::{Filter, Interp, Resources, Val};
 use wgsl_cpu::{Envelope, Interval, Real};
@@ -79,6 +79,35 @@ pub fn interpret_with<R: Real>(
     n: usize,
     resources: Option<&Resources>,
 ) -> Result<Vec<R>, Error> {
+    let interp = Interp::new(&program.module);
+    interpret_in(&interp, program, reflected, args, n, resources)
+}
+
+/// Where one case's envelope lost its bound: the first operation of the WGSL (its place in the
+/// user's file, and its text) whose value the interpreter found unbounded on this case alone, or
+/// `None` when every value was bounded.
+pub fn where_unbounded(
+    program: &Program,
+    reflected: &Reflected,
+    row: &[f32],
+    resources: Option<&Resources>,
+) -> Result<Option<(Location, String)>, Error> {
+    let interp = Interp::tracing(&program.module);
+    interpret_in::<Envelope>(&interp, program, reflected, row, 1, resources)?;
+    Ok(interp.first_unbounded().map(|(start, end)| {
+        let text = program.source.text[start as usize..end as usize].to_string();
+        (program.locate(start), text)
+    }))
+}
+
+fn interpret_in<R: Real>(
+    interp: &Interp,
+    program: &Program,
+    reflected: &Reflected,
+    args: &[f32],
+    n: usize,
+    resources: Option<&Resources>,
+) -> Result<Vec<R>, Error> {
     let stride = reflected.in_stride();
     let mut vals = Vec::with_capacity(reflected.params.len());
     let mut k = 0;
@@ -109,7 +138,6 @@ pub fn interpret_with<R: Real>(
         vals.push(Val::F(cols));
         k += w;
     }
-    let interp = Interp::new(&program.module);
     let out = match resources {
         Some(r) => interp.call_with::<R>(reflected.handle, vals, n, r),
         None => interp.call::<R>(reflected.handle, vals, n),

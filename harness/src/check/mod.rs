@@ -14,7 +14,7 @@ pub use batch::{approximation_cost, check_cases, run_batch};
 pub use chunks::CPU_CHUNK;
 pub use cpu_side::{
     cpu_side, cpu_side_with, for_each_cpu_chunk, interpret, interpret_with, reference_interval,
-    reference_value, CpuResults,
+    reference_value, where_unbounded, CpuResults,
 };
 pub use prepare::{prepare, reflect, Prepared, VULKAN_MINIMUM_FILTER_PRECISION};
 pub use stats::{keep, ApproxCost, Candidates, CaseRecord, KernelStats, KEEP_FAILURES};

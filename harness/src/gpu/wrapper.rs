@@ -15,14 +15,16 @@ pub fn compile_wrapper(
     gpu: &Gpu,
 ) -> Result<(GpuKernel, String), Error> {
     let wgsl = format!("{}{}", program.source.text, reflected.wrapper(name));
-    let g = gpu
-        .compile_kernel(
+    // wgpu parses the text again with naga, on the calling thread
+    let g = crate::shader::on_front_end_stack(|| {
+        gpu.compile_kernel(
             &wgsl,
             reflected.in_stride(),
             reflected.out_stride(),
             &reflected.resources(),
         )
-        .map_err(|e| Error::input(format!("{name}: the GPU wrapper did not compile: {e}")))?;
+    })?
+    .map_err(|e| Error::input(format!("{name}: the GPU wrapper did not compile: {e}")))?;
     Ok((g, wgsl))
 }
 

@@ -12,6 +12,8 @@ use crate::study::lights::LightsCost;
 /// approximations' accuracy costs.
 #[derive(Default)]
 pub struct Extras<'a> {
+    /// The `--shader` flags of the program checked (`Source::shader_flags`).
+    pub shader_flags: &'a str,
     pub bakes: &'a [BakeCheck],
     pub lights: Option<&'a LightsCost>,
     pub ibl: Option<&'a IblCost>,
@@ -109,19 +111,26 @@ apart, never as passes).</p>",
         ));
         if let Some(w) = &s.worst {
             h.push_str(&format!(
-                "<p>Worst case ({}), arguments {:?}: GPU {:?}; envelope {:?}; shader mathematics {:?}; reference {:?}. Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
+                "<p>Worst case ({}), arguments {:?}: GPU {:?}; envelope {:?}; shader mathematics {:?}; reference {:?}. Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv{flags}</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
                 failed_verdicts(&w.verdict),
                 w.args,
                 w.gpu,
                 w.envelope,
                 w.math,
                 w.reference,
-                k = escape(&s.kernel)
+                k = escape(&s.kernel),
+                flags = escape(extras.shader_flags),
             ));
         }
         if !s.failures.is_empty() {
             h.push_str("<table><tr><th class=l>failing case arguments</th><th class=l>GPU</th><th class=l>envelope</th><th class=l>verdicts</th></tr>");
+            // a case that fails several verdicts is kept once for each: shown once
+            let mut shown: Vec<&[f32]> = Vec::new();
             for f in &s.failures {
+                if shown.contains(&f.args.as_slice()) {
+                    continue;
+                }
+                shown.push(&f.args);
                 h.push_str(&format!(
                     "<tr><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{}</td></tr>",
                     f.args,

@@ -1,13 +1,15 @@
-//! junit.xml for CI: one test case per kernel.
+//! junit.xml for CI: one test case per kernel and one per bake check.
 
 use super::text::{escape, failed_verdicts};
+use crate::bake::BakeCheck;
 use crate::check::KernelStats;
 
-pub fn junit(all: &[KernelStats]) -> String {
-    let failures = all.iter().filter(|s| !s.pass()).count();
+pub fn junit(all: &[KernelStats], bakes: &[BakeCheck]) -> String {
+    let failures =
+        all.iter().filter(|s| !s.pass()).count() + bakes.iter().filter(|b| !b.pass()).count();
     let mut x = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n<testsuite name=\"pbrcheck\" tests=\"{}\" failures=\"{}\">\n",
-        all.len(),
+        all.len() + bakes.len(),
         failures
     );
     for s in all {
@@ -33,6 +35,43 @@ pub fn junit(all: &[KernelStats]) -> String {
         }
         x.push_str("</testcase>\n");
     }
+    for b in bakes {
+        x.push_str(&format!(
+            "  <testcase classname=\"pbrcheck.bake\" name=\"{} {} {}\">",
+            escape(&b.function),
+            escape(&b.environment),
+            escape(&b.part)
+        ));
+        if !b.pass() {
+            x.push_str(&format!(
+                "<failure message=\"{} of {} values outside the bound, worst {:.2e} of it\"/>",
+                b.outside, b.values, b.worst_ratio
+            ));
+        }
+        x.push_str("</testcase>\n");
+    }
     x.push_str("</testsuite>\n</testsuites>\n");
     x
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_failing_bake_is_a_failing_test_case() {
+        let bake = |outside| BakeCheck {
+            function: "prefiltered_radiance".into(),
+            environment: "sunset".into(),
+            part: "level 2".into(),
+            values: 96,
+            outside,
+            worst_ratio: if outside > 0 { 3.5 } else { 0.5 },
+            worst: ("texel (0, 0)".into(), 1.0, 1.1, 0.02),
+        };
+        let x = junit(&[], &[bake(0), bake(2)]);
+        assert!(x.contains("tests=\"2\" failures=\"1\""), "{x}");
+        assert_eq!(x.matches("<failure").count(), 1);
+        assert!(x.contains("2 of 96 values outside the bound"), "{x}");
+    }
 }

@@ -1,5 +1,6 @@
 //! Reports: the terminal table, index.html, summary.json and junit.xml.
 
+mod folder;
 mod html;
 mod junit;
 pub mod plot;
@@ -9,6 +10,7 @@ use crate::check::KernelStats;
 use crate::gpu::AdapterReport;
 use std::path::Path;
 
+pub use folder::{check_writable, write_folder, write_folder_with};
 pub use html::{ibl_page, lights_page, Extras};
 pub use text::{escape, failed_verdicts, table, table_row};
 
@@ -22,7 +24,7 @@ pub fn write_atomic(dir: &Path, name: &str, contents: &[u8]) -> std::io::Result<
 }
 
 /// index.html, summary.json, junit.xml and one CSV per kernel with its worst case (the input of
-/// the `pbrcheck eval` command that reproduces it).
+/// the `pbrcheck eval` command that reproduces it), written as one folder (`write_folder`).
 pub fn write_check_report(
     dir: &Path,
     all: &[KernelStats],
@@ -32,6 +34,7 @@ pub fn write_check_report(
     extras: &Extras,
 ) -> std::io::Result<()> {
     let kernels = crate::kernel::registry();
+    let mut files = Vec::new();
     for s in all {
         let kernel = kernels
             .iter()
@@ -42,7 +45,7 @@ pub fn write_check_report(
             let vals: Vec<String> = w.args.iter().map(|x| format!("{x:e}")).collect();
             csv.push_str(&vals.join(","));
             csv.push('\n');
-            write_atomic(dir, &format!("worst-{}.csv", s.kernel), csv.as_bytes())?;
+            files.push((format!("worst-{}.csv", s.kernel), csv.into_bytes()));
         }
     }
     let summary = serde_json::json!({
@@ -57,15 +60,13 @@ pub fn write_check_report(
         "lights": extras.lights,
         "ibl": extras.ibl,
     });
-    write_atomic(
-        dir,
-        "summary.json",
-        serde_json::to_string_pretty(&summary).unwrap().as_bytes(),
-    )?;
-    write_atomic(dir, "junit.xml", junit::junit(all).as_bytes())?;
-    write_atomic(
-        dir,
-        "index.html",
-        html::check_page(all, adapter, command, extras).as_bytes(),
-    )
+    let summary = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
+    files.push(("summary.json".into(), summary.into_bytes()));
+    files.push((
+        "junit.xml".into(),
+        junit::junit(all, extras.bakes).into_bytes(),
+    ));
+    let page = html::check_page(all, adapter, command, extras);
+    files.push(("index.html".into(), page.into_bytes()));
+    write_folder(dir, &files)
 }

@@ -85,9 +85,24 @@ impl Source {
         for p in paths {
             let t = std::fs::read_to_string(p)
                 .map_err(|e| Error::input(format!("{}: cannot read: {e}", p.display())))?;
-            s.push(p.clone(), &t);
+            // editors on Windows begin UTF-8 files with a byte order mark, which WGSL's grammar
+            // does not know: it is not part of the text
+            s.push(p.clone(), t.strip_prefix('\u{feff}').unwrap_or(&t));
         }
         Ok(s)
+    }
+    /// The files composed, in order.
+    pub fn files(&self) -> impl Iterator<Item = &Path> {
+        self.segments.iter().map(|(f, _, _)| f.as_path())
+    }
+    /// The `--shader` flags that compose the same program: none for the shipped library.
+    pub fn shader_flags(&self) -> String {
+        if self.text == Source::shipped().text {
+            return String::new();
+        }
+        self.files()
+            .map(|f| format!(" --shader {}", f.display()))
+            .collect()
     }
     pub fn locate(&self, offset: usize) -> Location {
         for (file, start, end) in &self.segments {
@@ -117,6 +132,26 @@ impl Default for Source {
     }
 }
 
+/// The stack naga's WGSL front end runs on. It lowers an expression by recursion, more than
+/// 400 bytes a level of nesting: a 20 000-term sum overflowed the main thread's 8 MiB
+/// (tests/cli_hostile.rs). 256 MiB is address space, touched only as deep as a source goes. (The interpreter does not recurse with the
+/// nesting: each statement's expressions are evaluated in order, their operands already known.)
+pub const FRONT_END_STACK: usize = 256 << 20;
+
+/// Run `work` (naga's parsing and validation, for pbrcheck or inside wgpu) on a thread with
+/// `FRONT_END_STACK`.
+pub fn on_front_end_stack<T: Send>(work: impl FnOnce() -> T + Send) -> Result<T, Error> {
+    std::thread::scope(|s| {
+        std::thread::Builder::new()
+            .name("wgsl front end".into())
+            .stack_size(FRONT_END_STACK)
+            .spawn_scoped(s, work)
+            .map_err(|e| Error::Internal(format!("cannot start the WGSL front end: {e}")))?
+            .join()
+            .map_err(|_| Error::Internal("the WGSL front end panicked".into()))
+    })
+}
+
 /// A parsed, validated module with its source.
 pub struct Program {
     pub source: Source,
@@ -135,7 +170,13 @@ impl Program {
         Program::compile(Source::shipped()).expect("the shipped shaders compile")
     }
 
+    /// Parse and validate `source`, on a thread with the stack naga's recursion needs
+    /// (`on_front_end_stack`).
     pub fn compile(source: Source) -> Result<Program, Error> {
+        on_front_end_stack(|| Program::compile_here(source))?
+    }
+
+    fn compile_here(source: Source) -> Result<Program, Error> {
         let module = naga::front::wgsl::parse_str(&source.text).map_err(|e| {
             let at = e
                 .location(&source.text)

@@ -29,7 +29,14 @@ use wgsl_cpu::Vec3;
 /// The environments measured: the furnace, the sun (the hard case), the three real maps.
 pub const ENVIRONMENTS: &[&str] = &["white", "sun", "courtyard", "interior", "sunset"];
 
-/// What a run measures with.
+/// The prefiltered levels of a cube `face_width` wide: down to 4 px faces, at most 6.
+pub fn levels_for(face_width: usize) -> usize {
+    (face_width.trailing_zeros() as usize)
+        .saturating_sub(1)
+        .clamp(1, 6)
+}
+
+/// What a run measures with (by default, `pbrcheck bench ibl`'s).
 #[derive(Clone, Copy, Debug, Serialize)]
 pub struct IblSettings {
     pub face_width: usize,
@@ -53,7 +60,7 @@ impl Default for IblSettings {
     fn default() -> Self {
         IblSettings {
             face_width: 64,
-            levels: 6,
+            levels: levels_for(64),
             ld_samples: 1024,
             dfg_size: 128,
             dfg_samples: DFG_BAKE_SAMPLES,
@@ -215,6 +222,20 @@ pub struct DfgRow {
     pub gpu_bake_ms: f64,
 }
 
+/// The DFG table's lookup along one edge of its domain (⟨n·v⟩, r) ∈ [0, 1]²: its largest errors
+/// against the integrals there, where the table spans the edge (both its coordinates, √⟨n·v⟩ and
+/// r, at least 1/size: between its texels) and where the lookup clamps to its first row or
+/// column (below).
+#[derive(Clone, Debug, Serialize)]
+pub struct DfgEdgeRow {
+    pub size: usize,
+    pub edge: &'static str,
+    /// Largest absolute error of (DFG1, DFG2, Burley albedo) where the table spans the edge and
+    /// where it clamps (`None` where no point of the edge falls there).
+    pub spanned: Option<[f64; 3]>,
+    pub clamped: Option<[f64; 3]>,
+}
+
 #[derive(Clone, Debug, Serialize)]
 pub struct IblCost {
     pub settings: IblSettings,
@@ -222,6 +243,7 @@ pub struct IblCost {
     pub ld: Vec<LdRow>,
     pub ld_reference_samples: u32,
     pub dfg: Vec<DfgRow>,
+    pub dfg_edges: Vec<DfgEdgeRow>,
     pub dfg_reference_samples: u32,
     pub heat_maps: Vec<HeatMap>,
     /// Per environment: whether the cache had its prefiltered mips.
@@ -368,6 +390,7 @@ pub fn ibl_cost(
     }
     let ld = ld_rows(gpu, program, s, progress)?;
     let dfg_rows = dfg_rows(gpu, program, s, progress)?;
+    let dfg_edges = dfg_edge_rows(gpu, program, s, progress)?;
     let (peer, peer_status) = peer_rows(gpu, program, s, progress);
     Ok(IblCost {
         settings: *s,
@@ -375,6 +398,7 @@ pub fn ibl_cost(
         ld,
         ld_reference_samples: LD_REFERENCE_SAMPLES,
         dfg: dfg_rows,
+        dfg_edges,
         dfg_reference_samples: DFG_REFERENCE_SAMPLES,
         heat_maps,
         bakes,
@@ -538,7 +562,132 @@ fn dfg_rows(
     Ok(out)
 }
 
+/// Points along the four edges of the table's domain, 65 on each: r = 1 and ⟨n·v⟩ = 1 (which its
+/// last row and column hold), and r → 0 and ⟨n·v⟩ → 0, taken at 10⁻³ (the integrals' limit at 0
+/// itself is a mirror and a view along the surface).
+pub const DFG_EDGES: [&str; 4] = ["r = 1", "⟨n·v⟩ = 1", "r = 0.001", "⟨n·v⟩ = 0.001"];
+
+fn dfg_edge_points(edge: &str) -> Vec<(f64, f64)> {
+    let t = |k: usize| 0.001 + 0.999 * k as f64 / 64.0;
+    (0..=64)
+        .map(|k| match edge {
+            "r = 1" => (t(k), 1.0),
+            "⟨n·v⟩ = 1" => (1.0, t(k)),
+            "r = 0.001" => (t(k), 0.001),
+            _ => (0.001, t(k)),
+        })
+        .collect()
+}
+
+/// The shipped parametrization (linear in r) at 32² and 128², along each edge.
+fn dfg_edge_rows(
+    gpu: &Gpu,
+    program: &Program,
+    s: &IblSettings,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<DfgEdgeRow>, Error> {
+    let mut out = Vec::new();
+    for size in [32usize, 128] {
+        progress(&format!("DFG {size}² edges"));
+        let table = DfgTable::bake_gpu(gpu, program, size, DfgAxis::Roughness, s.dfg_samples)?;
+        for edge in DFG_EDGES {
+            let points = dfg_edge_points(edge);
+            let reference: Vec<[f64; 3]> = points
+                .par_iter()
+                .map(|&(NoV, r)| dfg_integrals(NoV, r, DFG_REFERENCE_SAMPLES as f64).to_array())
+                .collect();
+            let (mut spanned, mut clamped) = (None::<[f64; 3]>, None::<[f64; 3]>);
+            let first = 1.0 / size as f64;
+            for (&(NoV, r), t) in points.iter().zip(&reference) {
+                let v = table.lookup(NoV, r);
+                let (u, w) = DfgTable::coordinates(DfgAxis::Roughness, NoV, r);
+                let part = if u >= first && w >= first {
+                    &mut spanned
+                } else {
+                    &mut clamped
+                };
+                let m = part.get_or_insert([0.0; 3]);
+                for c in 0..3 {
+                    m[c] = m[c].max((v[c] - t[c]).abs());
+                }
+            }
+            out.push(DfgEdgeRow {
+                size,
+                edge,
+                spanned,
+                clamped,
+            });
+        }
+    }
+    Ok(out)
+}
+
 impl IblCost {
+    /// The tables as docs/FINDINGS.md publishes them: in each row the figures the code computes
+    /// deterministically first, then the times it measures (which vary from run to run).
+    pub fn markdown(&self) -> String {
+        let mut out = String::from(
+            "| environment | method | mean | median | p95 | mean, r ≥ 0.8 |\n\
+             | --- | --- | ---: | ---: | ---: | ---: |\n",
+        );
+        for e in &self.split_sum {
+            out.push_str(&format!(
+                "| {} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |\n",
+                e.environment,
+                e.method,
+                e.mean_rel_error,
+                e.median_rel_error,
+                e.p95_rel_error,
+                e.mean_rel_error_rough
+            ));
+        }
+        out.push_str(
+            "\n| LD of | samples | mean | p95 | GPU bake ms | CPU bake ms |\n\
+             | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for r in &self.ld {
+            out.push_str(&format!(
+                "| {} | {} | {:.2e} | {:.2e} | {:.1} | {:.1} |\n",
+                r.environment,
+                r.samples,
+                r.mean_rel_error,
+                r.p95_rel_error,
+                r.gpu_bake_ms,
+                r.cpu_bake_ms
+            ));
+        }
+        let f = |a: [f64; 3]| format!("{:.1e} / {:.1e} / {:.1e}", a[0], a[1], a[2]);
+        out.push_str(
+            "\n| DFG | axis | mean abs. error DFG1 / DFG2 / Burley | max | GPU bake ms |\n\
+             | --- | --- | --- | --- | ---: |\n",
+        );
+        for r in &self.dfg {
+            out.push_str(&format!(
+                "| {}² | {:?} | {} | {} | {:.1} |\n",
+                r.size,
+                r.axis,
+                f(r.mean_abs_error),
+                f(r.max_abs_error),
+                r.gpu_bake_ms
+            ));
+        }
+        out.push_str(
+            "\n| DFG | edge | max abs. error DFG1 / DFG2 / Burley, between texels | where clamped |\n\
+             | --- | --- | --- | --- |\n",
+        );
+        let g = |a: Option<[f64; 3]>| a.map(f).unwrap_or_else(|| "–".into());
+        for r in &self.dfg_edges {
+            out.push_str(&format!(
+                "| {}² | {} | {} | {} |\n",
+                r.size,
+                r.edge,
+                g(r.spanned),
+                g(r.clamped)
+            ));
+        }
+        out
+    }
+
     pub fn table(&self) -> String {
         let mut out = format!(
             "{:<12} {:<32} {:>6} {:>10} {:>10} {:>10} {:>12} {:>10}\n",
@@ -608,9 +757,26 @@ impl IblCost {
             ));
         }
         out.push_str(&format!(
-            "bilinear fetches against dfg_integrals at {} points, {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]\n",
+            "bilinear fetches against dfg_integrals at {} points, {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]\n\n",
             self.dfg_reference_samples, self.settings.dfg_points
         ));
+        out.push_str(&format!(
+            "{:<6} {:<14} {:>32} {:>28}\n",
+            "DFG", "edge", "max |err| between texels", "where clamped"
+        ));
+        for r in &self.dfg_edges {
+            let f = |a: Option<[f64; 3]>| {
+                a.map(|a| format!("{:.1e}/{:.1e}/{:.1e}", a[0], a[1], a[2]))
+                    .unwrap_or_else(|| "–".into())
+            };
+            out.push_str(&format!(
+                "{:<6} {:<14} {:>32} {:>28}\n",
+                format!("{}²", r.size),
+                r.edge,
+                f(r.spanned),
+                f(r.clamped)
+            ));
+        }
         if self.peer.is_empty() {
             out.push_str(&format!(
                 "\npeer (Khronos glTF-IBL-Sampler): {}\n",

@@ -18,7 +18,7 @@ use serde::Serialize;
 use std::f64::consts::{FRAC_PI_2, PI};
 use wgsl_cpu::Vec3;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Shape {
     Sphere,
     Disk,
@@ -27,7 +27,7 @@ pub enum Shape {
 }
 
 /// The integral an approximation stands for.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum Lobe {
     /// The illuminance E = ∫ L ⟨n·l⟩ dl (the diffuse kernels; a Lambertian surface reflects E/π).
     Illuminance,
@@ -328,21 +328,32 @@ pub fn beyond_noise(x: f64, t: f64, se: f64) -> f64 {
     ((x - t).abs() - 2.0 * se).max(0.0) / t
 }
 
-/// Relative errors (beyond noise) of `value` against the truth over `cases`, and the truth's
-/// relative standard errors.
-fn relative_errors(
-    shape: Shape,
-    lobe: Lobe,
-    cases: &[Phys],
-    samples: usize,
-    value: &(dyn Fn(&Surface, &Light, usize) -> f64 + Sync),
-) -> (Vec<f64>, Vec<f64>, usize) {
-    let rows: Vec<Option<(f64, f64)>> = cases
+/// The ground truth of each case, (value, standard error), at `samples` samples, each case with
+/// its own seed: computed once per shape and integral and shared by every row measured against it.
+pub fn truths(shape: Shape, lobe: Lobe, cases: &[Phys], samples: usize) -> Vec<(f64, f64)> {
+    cases
         .par_iter()
         .enumerate()
         .map(|(i, p)| {
             let (s, light) = (p.surface(), p.light());
-            let (t, se) = truth(shape, lobe, &s, &light, samples, 1000 + i as u64);
+            truth(shape, lobe, &s, &light, samples, 1000 + i as u64)
+        })
+        .collect()
+}
+
+/// Relative errors (beyond noise) of `value` against the cases' truths, and the truth's
+/// relative standard errors; and how many cases were left out as dark.
+fn relative_errors(
+    cases: &[Phys],
+    truths: &[(f64, f64)],
+    value: &(dyn Fn(&Surface, &Light, usize) -> f64 + Sync),
+) -> (Vec<f64>, Vec<f64>, usize) {
+    let rows: Vec<Option<(f64, f64)>> = cases
+        .par_iter()
+        .zip(truths)
+        .enumerate()
+        .map(|(i, (p, &(t, se)))| {
+            let (s, light) = (p.surface(), p.light());
             if t <= 1e-6 * PI * light.intensity() as f64 {
                 return None;
             }
@@ -354,11 +365,9 @@ fn relative_errors(
     (errs, ses, dark)
 }
 
-pub fn method_error(m: &Method, cases: &[Phys], samples: usize) -> MethodError {
+pub fn method_error(m: &Method, cases: &[Phys], truths: &[(f64, f64)]) -> MethodError {
     let k = find(m.kernel).expect("a registered kernel");
-    let errors = relative_errors(m.shape, m.lobe, cases, samples, &|s, light, _| {
-        approximation(m, &k, s, light)
-    });
+    let errors = relative_errors(cases, truths, &|s, light, _| approximation(m, &k, s, light));
     summarize(
         m.label.into(),
         m.kernel.into(),
@@ -398,9 +407,9 @@ pub fn monte_carlo_error(
     lobe: Lobe,
     n: usize,
     cases: &[Phys],
-    samples: usize,
+    truths: &[(f64, f64)],
 ) -> MethodError {
-    let errors = relative_errors(shape, lobe, cases, samples, &|s, light, i| {
+    let errors = relative_errors(cases, truths, &|s, light, i| {
         truth(shape, lobe, s, light, n, 7_000_000 + i as u64).0
     });
     let label = format!("Monte Carlo, {n} samples");
@@ -424,9 +433,9 @@ pub fn gpu_monte_carlo_error(
     kernel: &Kernel,
     strata: f32,
     cases: &[Phys],
-    samples: usize,
+    truths: &[(f64, f64)],
 ) -> MethodError {
-    let errors = relative_errors(shape, Lobe::Illuminance, cases, samples, &|s, light, i| {
+    let errors = relative_errors(cases, truths, &|s, light, i| {
         let mut a: Vec<f64> = (kernel.args)(s, light).iter().map(|&x| x as f64).collect();
         let k = a.len() - 3;
         let mut rng = Rng::new(3_000_000 + i as u64);
@@ -612,8 +621,83 @@ pub fn gpu_ns_per_eval_with(
     Ok(median(times))
 }
 
+/// One row of the lights' table: what is measured against the truth.
+#[derive(Clone, Copy, Debug)]
+pub enum Row {
+    /// A real-time approximation.
+    Method(&'static Method),
+    /// The GPU's grid Monte Carlo (area_sampling.wgsl) at n samples.
+    GpuMonteCarlo(Shape, usize),
+    /// The CPU's MIS Monte Carlo at n samples, for an integral some method approximates.
+    MonteCarlo(Shape, Lobe, usize),
+}
+
+const SHAPES: [Shape; 4] = [Shape::Sphere, Shape::Disk, Shape::Rectangle, Shape::Tube];
+
+/// The table's rows, in its order: the methods, the GPU's Monte Carlo at MC_SAMPLES, and the
+/// CPU's for every integral some method approximates.
+pub fn rows() -> Vec<Row> {
+    let mut out: Vec<Row> = METHODS.iter().map(Row::Method).collect();
+    for shape in SHAPES {
+        out.extend(MC_SAMPLES.iter().map(|&n| Row::GpuMonteCarlo(shape, n)));
+    }
+    for shape in SHAPES {
+        for lobe in [Lobe::Illuminance, Lobe::Specular, Lobe::SpecularNoFresnel] {
+            if METHODS.iter().any(|m| m.shape == shape && m.lobe == lobe) {
+                out.extend(MC_SAMPLES.iter().map(|&n| Row::MonteCarlo(shape, lobe, n)));
+            }
+        }
+    }
+    out
+}
+
+impl Row {
+    fn shape_and_lobe(&self) -> (Shape, Lobe) {
+        match *self {
+            Row::Method(m) => (m.shape, m.lobe),
+            Row::GpuMonteCarlo(shape, _) => (shape, Lobe::Illuminance),
+            Row::MonteCarlo(shape, lobe, _) => (shape, lobe),
+        }
+    }
+}
+
+/// Every row's error against the truth at `samples` samples over `cases` cases per shape (each
+/// shape's cases drawn once, seed 11; each integral's truth computed once). Deterministic: the
+/// same arguments give the same figures, which docs/FINDINGS.md publishes.
+pub fn lights_errors(cases: usize, samples: usize, progress: &dyn Fn(&str)) -> Vec<MethodError> {
+    let evaluation: Vec<Vec<Phys>> = SHAPES.iter().map(|&s| light_cases(s, cases, 11)).collect();
+    let index = |s: Shape| SHAPES.iter().position(|&x| x == s).expect("a listed shape");
+    let mut truth_of: std::collections::HashMap<(Shape, Lobe), Vec<(f64, f64)>> =
+        Default::default();
+    rows()
+        .into_iter()
+        .map(|row| {
+            let (shape, lobe) = row.shape_and_lobe();
+            let cs = &evaluation[index(shape)];
+            let t = truth_of.entry((shape, lobe)).or_insert_with(|| {
+                progress(&format!("ground truth {shape:?} {lobe:?}"));
+                truths(shape, lobe, cs, samples)
+            });
+            match row {
+                Row::Method(m) => {
+                    progress(m.kernel);
+                    method_error(m, cs, t)
+                }
+                Row::GpuMonteCarlo(shape, n) => {
+                    let kernel = find(sampling_kernel(shape)).expect("registered");
+                    let strata = (n as f64).sqrt().round() as f32;
+                    gpu_monte_carlo_error(shape, &kernel, strata, cs, t)
+                }
+                Row::MonteCarlo(shape, lobe, n) => monte_carlo_error(shape, lobe, n, cs, t),
+            }
+        })
+        .collect()
+}
+
 /// Measure every light method and Monte Carlo at MC_SAMPLES over `cases` cases per shape, the
-/// truth at `samples` samples; heat maps of nx × ny cells. `progress` hears what is being done.
+/// truth at `samples` samples (`lights_errors`), and what each costs on the GPU (or, for the
+/// CPU's Monte Carlo, on one thread); heat maps of nx × ny cells. `progress` hears what is
+/// being done.
 pub fn lights_cost(
     gpu: &crate::gpu::Gpu,
     program: &crate::shader::Program,
@@ -622,7 +706,6 @@ pub fn lights_cost(
     heat: (usize, usize),
     progress: &dyn Fn(&str),
 ) -> Result<LightsCost, Error> {
-    let shapes = [Shape::Sphere, Shape::Disk, Shape::Rectangle, Shape::Tube];
     let timing_cases: Vec<Phys> = light_cases(Shape::Rectangle, 1 << 16, 99);
     progress("GPU floor");
     let floor = gpu_ns_per_eval(
@@ -632,70 +715,52 @@ pub fn lights_cost(
         &timing_cases,
         5,
     )?;
-    // each shape's evaluation and timing cases, drawn once for every row that uses them
-    let evaluation: Vec<Vec<Phys>> = shapes.iter().map(|&s| light_cases(s, cases, 11)).collect();
-    let timing: Vec<Vec<Phys>> = shapes
+    let errors = lights_errors(cases, samples, progress);
+    // each shape's timing cases, drawn once for every row that uses them
+    let timing: Vec<Vec<Phys>> = SHAPES
         .iter()
         .map(|&s| light_cases(s, 1 << 16, 99))
         .collect();
-    let index = |s: Shape| shapes.iter().position(|&x| x == s).expect("a listed shape");
-    let mut rows = Vec::new();
-    for m in METHODS {
-        progress(m.kernel);
-        let cs = &evaluation[index(m.shape)];
-        let error = method_error(m, cs, samples);
-        let tc = &timing[index(m.shape)];
-        let ns = gpu_ns_per_eval(gpu, program, find(m.kernel).unwrap(), tc, 5)?;
-        rows.push(CostRow {
-            error,
-            gpu_ns: Some(ns),
-            cpu_ns: None,
-        });
-    }
-    for shape in shapes {
-        let cs = &evaluation[index(shape)];
-        let kernel = find(sampling_kernel(shape)).expect("registered");
-        let tc = &timing[index(shape)][..1 << 14];
-        for &n in MC_SAMPLES {
-            let strata = (n as f64).sqrt().round() as f32;
-            progress(&format!("GPU Monte Carlo {shape:?} {n}"));
-            let error = gpu_monte_carlo_error(shape, &kernel, strata, cs, samples);
-            let ns = gpu_ns_per_eval_with(gpu, program, kernel, tc, 3, &|row| {
-                let k = row.len() - 3;
-                row[k] = strata;
-            })?;
-            rows.push(CostRow {
-                error,
-                gpu_ns: Some(ns),
-                cpu_ns: None,
-            });
-        }
-    }
-    for shape in shapes {
-        for lobe in [Lobe::Illuminance, Lobe::Specular, Lobe::SpecularNoFresnel] {
-            // Monte Carlo for every integral some method approximates
-            if !METHODS.iter().any(|m| m.shape == shape && m.lobe == lobe) {
-                continue;
+    let index = |s: Shape| SHAPES.iter().position(|&x| x == s).expect("a listed shape");
+    let mut out = Vec::new();
+    for (row, error) in rows().into_iter().zip(errors) {
+        let (gpu_ns, cpu_ns) = match row {
+            Row::Method(m) => {
+                progress(&format!("timing {}", m.kernel));
+                let tc = &timing[index(m.shape)];
+                let ns = gpu_ns_per_eval(gpu, program, find(m.kernel).unwrap(), tc, 5)?;
+                (Some(ns), None)
             }
-            let cs = &evaluation[index(shape)];
-            for &n in MC_SAMPLES {
-                progress(&format!("Monte Carlo {shape:?} {lobe:?} {n}"));
-                let error = monte_carlo_error(shape, lobe, n, cs, samples);
-                let (s, light) = (cs[0].surface(), cs[0].light());
+            Row::GpuMonteCarlo(shape, n) => {
+                progress(&format!("timing GPU Monte Carlo {shape:?} {n}"));
+                let kernel = find(sampling_kernel(shape)).expect("registered");
+                let strata = (n as f64).sqrt().round() as f32;
+                let tc = &timing[index(shape)][..1 << 14];
+                let ns = gpu_ns_per_eval_with(gpu, program, kernel, tc, 3, &|row| {
+                    let k = row.len() - 3;
+                    row[k] = strata;
+                })?;
+                (Some(ns), None)
+            }
+            Row::MonteCarlo(shape, lobe, n) => {
+                progress(&format!("timing Monte Carlo {shape:?} {lobe:?} {n}"));
+                let c = &light_cases(shape, 1, 11)[0];
+                let (s, light) = (c.surface(), c.light());
                 let reps = (200_000 / n).max(20);
                 let t = std::time::Instant::now();
                 for i in 0..reps {
                     std::hint::black_box(truth(shape, lobe, &s, &light, n, i as u64));
                 }
-                let cpu = t.elapsed().as_secs_f64() * 1e9 / reps as f64;
-                rows.push(CostRow {
-                    error,
-                    gpu_ns: None,
-                    cpu_ns: Some(cpu),
-                });
+                (None, Some(t.elapsed().as_secs_f64() * 1e9 / reps as f64))
             }
-        }
+        };
+        out.push(CostRow {
+            error,
+            gpu_ns,
+            cpu_ns,
+        });
     }
+    let rows = out;
     let mut heat_maps = Vec::new();
     for m in METHODS {
         progress(&format!("heat map {}", m.kernel));
@@ -704,14 +769,56 @@ pub fn lights_cost(
     Ok(LightsCost {
         cases_per_shape: cases,
         truth_samples: samples,
-        distributions: shapes.iter().map(|&s| (s, distribution(s))).collect(),
+        distributions: SHAPES.iter().map(|&s| (s, distribution(s))).collect(),
         rows,
         gpu_floor_ns: floor,
         heat_maps,
     })
 }
 
+/// The integral's name in the published table.
+fn integral_name(lobe: Lobe) -> &'static str {
+    match lobe {
+        Lobe::Illuminance => "E",
+        Lobe::Specular => "specular",
+        Lobe::SpecularNoFresnel => "specular, F = 1",
+    }
+}
+
+/// A row's error cells in the published table (docs/FINDINGS.md): shape, integral, method, and
+/// the relative error's mean, median and 95th percentile.
+pub fn error_cells(e: &MethodError) -> String {
+    format!(
+        "| {:?} | {} | {} | {:.2e} | {:.2e} | {:.2e} |",
+        e.shape,
+        integral_name(e.lobe),
+        e.label,
+        e.mean_rel_error,
+        e.median_rel_error,
+        e.p95_rel_error
+    )
+}
+
 impl LightsCost {
+    /// The table as docs/FINDINGS.md publishes it: the error cells, then what one evaluation
+    /// costs (measured, so it varies from run to run; the error cells do not).
+    pub fn markdown(&self) -> String {
+        let mut out = String::from(
+            "| shape | integral | method | mean | median | p95 | GPU ns/eval | CPU ns/eval |\n\
+             | --- | --- | --- | ---: | ---: | ---: | ---: | ---: |\n",
+        );
+        for r in &self.rows {
+            let ns = |x: Option<f64>| x.map(|v| format!("{v:.1}")).unwrap_or_else(|| "–".into());
+            out.push_str(&format!(
+                "{} {} | {} |\n",
+                error_cells(&r.error),
+                ns(r.gpu_ns),
+                ns(r.cpu_ns)
+            ));
+        }
+        out
+    }
+
     /// The table as text.
     pub fn table(&self) -> String {
         let mut out = format!(

@@ -6,6 +6,11 @@ use crate::{lanes, Real, Tri};
 use naga::{BinaryOperator as Bo, MathFunction as Mf, ScalarKind};
 
 pub(super) fn binary<R: Real>(op: Bo, a: &Val<R>, b: &Val<R>, span: Option<u32>) -> Res<Val<R>> {
+    // component-wise, or a scalar with a vector: anything else is a matrix product
+    let (ka, kb) = (a.comps(), b.comps());
+    if ka != kb && ka > 1 && kb > 1 {
+        return unsupported("matrix arithmetic", span);
+    }
     Ok(match (a, b) {
         (Val::F(a), Val::F(b)) => match op {
             Bo::Add => Val::F(each2(a, b, lanes::add)),

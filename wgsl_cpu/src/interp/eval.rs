@@ -65,7 +65,13 @@ impl<'m> Interp<'m> {
                     _ => return unsupported("a load through a non-local pointer", span),
                 }
             }
-            E::Compose { components, .. } => {
+            E::Compose { components, ty } => {
+                if let TypeInner::Matrix { .. }
+                | TypeInner::Array { .. }
+                | TypeInner::Struct { .. } = self.module.types[*ty].inner
+                {
+                    return unsupported("matrices, arrays and structures", span);
+                }
                 let mut out: Option<Val<R>> = None;
                 for c in components {
                     let v = self.eval(f, fr, *c, n)?;
@@ -289,6 +295,11 @@ impl<'m> Interp<'m> {
             E::CallResult(_) => return unsupported("a call result used before its call", span),
             other => return unsupported(format!("the expression {}", expr_name(other)), span),
         };
+        if let (Some(trace), Val::F(cols)) = (&self.trace, &v) {
+            if trace.borrow().is_none() && cols.iter().flatten().any(|x| x.indeterminate()) {
+                *trace.borrow_mut() = Self::range_of(f, h);
+            }
+        }
         Ok(Rc::new(v))
     }
 

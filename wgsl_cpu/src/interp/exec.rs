@@ -180,11 +180,26 @@ impl<'m> Interp<'m> {
                     arguments,
                     result,
                 } => {
+                    // a pointer argument names a variable of this frame: the callee gets it as
+                    // one of its own, numbered after its variables, and gives it back
+                    let own = self.module.functions[*function].local_variables.len();
                     let mut args = Vec::with_capacity(arguments.len());
+                    let mut pointees = Vec::new();
                     for a in arguments {
-                        args.push(self.eval(f, fr, *a, n)?);
+                        let v = self.eval(f, fr, *a, n)?;
+                        match &*v {
+                            Val::Ptr(local, comp) => {
+                                args.push(Rc::new(Val::Ptr(own + pointees.len(), *comp)));
+                                pointees.push(*local);
+                            }
+                            _ => args.push(v),
+                        }
                     }
-                    let r = self.call_masked(*function, args, &live, fr.res)?;
+                    let cells = pointees.iter().map(|&l| fr.locals[l].clone()).collect();
+                    let (r, cells) = self.call_masked(*function, args, cells, &live, fr.res)?;
+                    for (&l, v) in pointees.iter().zip(cells) {
+                        fr.locals[l] = v;
+                    }
                     if let Some(h) = result {
                         fr.exprs[h.index()] = Some(Rc::new(r));
                     }

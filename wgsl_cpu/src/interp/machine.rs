@@ -16,6 +16,9 @@ pub struct Interp<'m> {
     /// The columns of literals and constants, filled once per function, expression and lane
     /// count: a function called again (for each call site, each loop pass) would fill them again.
     pub(super) constants: RefCell<HashMap<ConstantKey, Rc<dyn Any>>>,
+    /// When tracing (`first_unbounded`): the source range of the first expression evaluated
+    /// whose value has no bound.
+    pub(super) trace: Option<RefCell<Option<(u32, u32)>>>,
 }
 
 /// A literal or constant's column: its function (by address), its expression, the lane count.
@@ -47,7 +50,26 @@ impl<'m> Interp<'m> {
         Interp {
             module,
             constants: RefCell::new(HashMap::new()),
+            trace: None,
         }
+    }
+
+    /// The same interpreter, tracing: `first_unbounded` then says where a value lost its bound.
+    pub fn tracing(module: &'m Module) -> Self {
+        Interp {
+            trace: Some(RefCell::new(None)),
+            ..Interp::new(module)
+        }
+    }
+
+    /// Where (a byte range of the module's source) the first expression evaluated since this
+    /// interpreter was made, on any lane, had no bound: for one case interpreted with `Envelope`,
+    /// the operation whose WGSL accuracy rule gave out. (Only statements a lane executes are
+    /// evaluated, so with one lane a branch not taken cannot be it; both operands of a `select`
+    /// are evaluated, so an unbounded one that is not selected can.) `None` when nothing was
+    /// unbounded, or when not tracing.
+    pub fn first_unbounded(&self) -> Option<(u32, u32)> {
+        self.trace.as_ref().and_then(|t| *t.borrow())
     }
 
     /// Call `func` on `n` lanes. Each argument is a value with one column per component. The result
@@ -59,7 +81,8 @@ impl<'m> Interp<'m> {
         n: usize,
     ) -> Res<Val<R>> {
         let mask = vec![true; n];
-        self.call_masked(func, args.into_iter().map(Rc::new).collect(), &mask, None)
+        let args = args.into_iter().map(Rc::new).collect();
+        Ok(self.call_masked(func, args, vec![], &mask, None)?.0)
     }
 
     /// `call` for a function that takes textures and samplers: their arguments are `Val::Cube(k)`
@@ -73,27 +96,31 @@ impl<'m> Interp<'m> {
         resources: &Resources,
     ) -> Res<Val<R>> {
         let mask = vec![true; n];
-        self.call_masked(
-            func,
-            args.into_iter().map(Rc::new).collect(),
-            &mask,
-            Some(resources),
-        )
+        let args = args.into_iter().map(Rc::new).collect();
+        Ok(self
+            .call_masked(func, args, vec![], &mask, Some(resources))?
+            .0)
     }
 
+    /// Call `func` on the lanes of `mask`. `cells` are the caller's variables that pointer
+    /// arguments point to: they become the callee's variables after its own (the arguments'
+    /// `Val::Ptr` already numbered so), and come back, with what the callee stored, beside the
+    /// result. Copying in and out is exact for WGSL, whose alias analysis forbids writing through
+    /// one of two pointers to the same variable (WGSL, "Alias Analysis").
     pub(super) fn call_masked<R: Real>(
         &self,
         func: Handle<Function>,
         args: Vec<Rc<Val<R>>>,
+        cells: Vec<Val<R>>,
         mask: &[bool],
         res: Option<&Resources>,
-    ) -> Res<Val<R>> {
+    ) -> Res<(Val<R>, Vec<Val<R>>)> {
         let f = &self.module.functions[func];
         let n = mask.len();
         let mut fr = Frame {
             res,
             exprs: vec![None; f.expressions.len()],
-            locals: Vec::with_capacity(f.local_variables.len()),
+            locals: Vec::with_capacity(f.local_variables.len() + cells.len()),
             args,
             ret: None,
             returned: vec![false; n],
@@ -112,6 +139,8 @@ impl<'m> Interp<'m> {
             };
             fr.locals.push(v);
         }
+        let own = fr.locals.len();
+        fr.locals.extend(cells);
         if let Some(res) = &f.result {
             fr.ret = Some(self.zero_of(res.ty, n, None)?);
         }
@@ -121,7 +150,7 @@ impl<'m> Interp<'m> {
             ret.hull_with(p, &fr.pending_mask);
         }
         ret.set_nan(&fr.indet);
-        Ok(ret)
+        Ok((ret, fr.locals.split_off(own)))
     }
 
     pub(super) fn zero_of<R: Real>(
@@ -142,6 +171,14 @@ impl<'m> Interp<'m> {
             ScalarKind::Bool => Val::B(vec![vec![Tri::False; n]; comps]),
             _ => return unsupported(format!("scalars of kind {kind:?} width {width}"), span),
         })
+    }
+
+    /// The source range of an expression, where naga kept one.
+    pub(super) fn range_of(f: &Function, h: Handle<naga::Expression>) -> Option<(u32, u32)> {
+        f.expressions
+            .get_span(h)
+            .to_range()
+            .map(|r| (r.start as u32, r.end as u32))
     }
 
     pub(super) fn span_of(f: &Function, h: Handle<naga::Expression>) -> Option<u32> {

@@ -1,0 +1,110 @@
+//! The tables docs/FINDINGS.md publishes from `pbrcheck bench lights --markdown` and `pbrcheck
+//! bench ibl --markdown` are what the code computes now. Each table sits between markers naming
+//! it; the test recomputes it at the bench's default settings and holds every figure the code
+//! computes deterministically (the errors, from seeded cases and fixed sample counts) to the
+//! published one, to the published precision: one unit of its last printed digit (the GPU's bakes
+//! run on whatever lavapipe the machine has, whose f32 rounding may differ in the last bits). The
+//! times, which are measured, are left out. A change of the code that moves a published figure
+//! fails here, with the table as it now is.
+
+mod common;
+
+use harness::study::ibl::{ibl_cost, IblSettings};
+use harness::study::lights::{error_cells, lights_errors};
+
+/// The text between `<!-- name -->` and `<!-- end name -->` in docs/FINDINGS.md.
+fn published(name: &str) -> String {
+    let findings = std::fs::read_to_string("docs/FINDINGS.md").unwrap();
+    let (begin, end) = (format!("<!-- {name} -->\n"), format!("<!-- end {name} -->"));
+    findings
+        .split_once(&begin)
+        .and_then(|(_, rest)| rest.split_once(&end))
+        .map(|(t, _)| t.to_string())
+        .unwrap_or_else(|| panic!("docs/FINDINGS.md has no table between {begin:?} and {end:?}"))
+}
+
+/// A table's data rows as cells (the header and the separator row dropped).
+fn rows(table: &str) -> Vec<Vec<String>> {
+    table
+        .lines()
+        .filter(|l| l.starts_with('|') && !l.starts_with("| ---"))
+        .skip(1)
+        .map(|l| {
+            l.trim_matches('|')
+                .split('|')
+                .map(|c| c.trim().to_string())
+                .collect()
+        })
+        .collect()
+}
+
+/// Whether a computed cell says what the published one says: the same text, or numbers that
+/// differ by at most one unit of the published number's last digit.
+fn same(published: &str, computed: &str) -> bool {
+    if published == computed {
+        return true;
+    }
+    let numbers = |s: &str| -> Vec<String> {
+        s.split(|c: char| !(c.is_ascii_digit() || "+-.e".contains(c)))
+            .filter(|t| t.parse::<f64>().is_ok())
+            .map(String::from)
+            .collect()
+    };
+    let (p, c) = (numbers(published), numbers(computed));
+    !p.is_empty()
+        && p.len() == c.len()
+        && p.iter().zip(&c).all(|(p, c)| {
+            let (x, y): (f64, f64) = (p.parse().unwrap(), c.parse().unwrap());
+            let mantissa = p.split('e').next().unwrap();
+            let decimals = mantissa.split('.').nth(1).map_or(0, str::len) as i32;
+            let exponent: i32 = p.split('e').nth(1).map_or(0, |e| e.parse().unwrap());
+            (x - y).abs() <= 10f64.powi(exponent - decimals) * 1.000001
+        })
+}
+
+/// Holds the published table to the computed one, the last `timed` cells of each row left out.
+fn compare(name: &str, computed: &str, timed: usize) {
+    let (p, c) = (rows(&published(name)), rows(computed));
+    let fail = || panic!("docs/FINDINGS.md's {name} is not what the code gives now:\n{computed}");
+    if p.len() != c.len() {
+        fail();
+    }
+    for (p, c) in p.iter().zip(&c) {
+        if p.len() != c.len() {
+            fail();
+        }
+        let n = p.len() - timed;
+        if !p[..n].iter().zip(&c[..n]).all(|(p, c)| same(p, c)) {
+            fail();
+        }
+    }
+}
+
+#[test]
+fn the_published_area_light_errors_are_the_codes() {
+    let errors = lights_errors(400, 16384, &|_| {});
+    let mut table = String::from(
+        "| shape | integral | method | mean | median | p95 |\n| --- | --- | --- | ---: | ---: | ---: |\n",
+    );
+    for e in &errors {
+        table.push_str(&error_cells(e));
+        table.push('\n');
+    }
+    // the published table has the two timing columns after these
+    let with_times: String = table.lines().map(|l| format!("{l} – | – |\n")).collect();
+    compare("bench-lights", &with_times, 2);
+}
+
+/// The published tables of `bench ibl`: split sum, LD against its samples, DFG against its size,
+/// and the DFG table's edges, in that order (each with its own header row).
+#[test]
+fn the_published_image_based_lighting_errors_are_the_codes() {
+    let settings = IblSettings::default();
+    let cost = ibl_cost(common::gpu(), common::shipped(), &settings, &|_| {}).unwrap();
+    let md = cost.markdown();
+    let tables: Vec<&str> = md.split("\n\n").collect();
+    // the split sum, the edges: no times; LD: two times; DFG: one
+    for (k, timed) in [(0, 0), (1, 2), (2, 1), (3, 0)] {
+        compare(&format!("bench-ibl-{k}"), tables[k], timed);
+    }
+}
