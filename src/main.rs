@@ -7,6 +7,7 @@ mod bench;
 mod cli_bake;
 mod cli_check;
 mod cli_eval;
+mod cli_render;
 
 use clap::{Parser, Subcommand};
 use harness::Error;
@@ -49,6 +50,10 @@ enum Command {
     /// table, SH irradiance) and write it as EXR with PNG previews. Bakes are cached by a hash of
     /// their inputs in $PBRCHECK_CACHE (default ~/.cache/pbrcheck).
     Bake(cli_bake::BakeArgs),
+    /// Render a scene on the GPU and with the CPU reference, and judge every pixel as a case of
+    /// the scene's shading function (the sum of its lights' kernels): an HTML report with the
+    /// images, their difference and each pixel's verdict.
+    Render(cli_render::RenderArgs),
     /// List the kernels with their signatures and documented domains.
     Kernels,
     /// Fit pbrcheck's LTC table for the rectangle light (M per perceptual roughness r and ⟨n·v⟩)
@@ -135,6 +140,7 @@ fn main() -> ExitCode {
         Command::Check(a) => cli_check::run(a),
         Command::Eval(a) => cli_eval::run(a),
         Command::Bake(a) => cli_bake::run(a),
+        Command::Render(a) => cli_render::run(a),
         Command::Bench { which } => bench::run(which),
         Command::FitLtc {
             size,

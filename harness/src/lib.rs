@@ -11,6 +11,7 @@ pub mod error;
 pub mod gpu;
 pub mod kernel;
 pub mod report;
+pub mod scene;
 pub mod shader;
 pub mod study;
 

@@ -1,0 +1,306 @@
+//! A scene's shading function, composed from the library's kernels for the lights it has, and
+//! its twin composed the same way from cpu_ref's: only the effects a scene calls for are in it.
+//!
+//! A pixel is a case of `shade_scene(n, v, p, base_color, metallic, perceptual_roughness,
+//! reflectance)`: the sum over the scene's lights of each light's kernel, times its colour.
+
+use super::file::{normalize, Light, Scene};
+use cpu_ref::punctual::{
+    directional_light, point_light, point_light_intensity, spot_light, spot_light_intensity,
+};
+use wgsl_cpu::{Real, Vec3};
+
+/// The composed function's name.
+pub const SHADE: &str = "shade_scene";
+
+/// The parameters of `shade_scene`, as the G-buffer gives them per pixel (f32 columns).
+pub const SHADE_INPUTS: usize = 3 + 3 + 3 + 3 + 1 + 1 + 1;
+
+/// One light's parameters as the kernel takes them, each an f32 the WGSL and the twin share.
+#[derive(Clone, Copy, Debug)]
+pub enum LightTerm {
+    Point {
+        position: [f32; 3],
+        power: f32,
+        inv_sqr_att_radius: f32,
+        color: [f32; 3],
+    },
+    Spot {
+        position: [f32; 3],
+        spot_dir: [f32; 3],
+        power: f32,
+        inv_sqr_att_radius: f32,
+        light_angle_scale: f32,
+        light_angle_offset: f32,
+        color: [f32; 3],
+    },
+    Directional {
+        l: [f32; 3],
+        illuminance: f32,
+        color: [f32; 3],
+    },
+}
+
+/// The scene's lights in the kernels' parameters: spot cones by Frostbite's scale and offset
+/// (Lagarde & de Rousiers 2014, listing 4), attenuation radii as 1/r².
+pub fn light_terms(scene: &Scene) -> Vec<LightTerm> {
+    let inv_sqr = |r: Option<f32>| r.map_or(0.0, |r| 1.0 / (r * r));
+    scene
+        .lights
+        .iter()
+        .map(|l| match *l {
+            Light::Point {
+                position,
+                power,
+                radius,
+                color,
+            } => LightTerm::Point {
+                position,
+                power,
+                inv_sqr_att_radius: inv_sqr(radius),
+                color,
+            },
+            Light::Spot {
+                position,
+                direction,
+                power,
+                inner,
+                outer,
+                radius,
+                color,
+            } => {
+                let (ci, co) = (inner.to_radians().cos(), outer.to_radians().cos());
+                let scale = 1.0 / (ci - co).max(1e-4);
+                LightTerm::Spot {
+                    position,
+                    spot_dir: normalize(direction),
+                    power,
+                    inv_sqr_att_radius: inv_sqr(radius),
+                    light_angle_scale: scale,
+                    light_angle_offset: -co * scale,
+                    color,
+                }
+            }
+            Light::Directional {
+                direction,
+                illuminance,
+                color,
+            } => LightTerm::Directional {
+                l: normalize(direction),
+                illuminance,
+                color,
+            },
+        })
+        .collect()
+}
+
+/// An f32 as a WGSL f32 literal that reads back as the same value (Rust's shortest
+/// round-trip form, suffixed, so that it is not first an abstract float).
+fn lit(x: f32) -> String {
+    let s = format!("{x:?}");
+    if s.starts_with('-') {
+        format!("({s}f)")
+    } else {
+        format!("{s}f")
+    }
+}
+
+fn vec3(v: [f32; 3]) -> String {
+    format!("vec3<f32>({}, {}, {})", lit(v[0]), lit(v[1]), lit(v[2]))
+}
+
+/// The WGSL of `shade_scene`, to append to the library.
+pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
+    let mut body = String::new();
+    let material = "base_color, metallic, perceptual_roughness, reflectance";
+    for t in terms {
+        let call = match *t {
+            LightTerm::Point {
+                position,
+                power,
+                inv_sqr_att_radius,
+                color,
+            } => format!(
+                "{} * point_light(n, v, {} - p, {material}, point_light_intensity({}), {})",
+                vec3(color),
+                vec3(position),
+                lit(power),
+                lit(inv_sqr_att_radius)
+            ),
+            LightTerm::Spot {
+                position,
+                spot_dir,
+                power,
+                inv_sqr_att_radius,
+                light_angle_scale,
+                light_angle_offset,
+                color,
+            } => format!(
+                "{} * spot_light(n, v, {} - p, {material}, spot_light_intensity({}), {}, {}, {}, {})",
+                vec3(color),
+                vec3(position),
+                lit(power),
+                lit(inv_sqr_att_radius),
+                vec3(spot_dir),
+                lit(light_angle_scale),
+                lit(light_angle_offset)
+            ),
+            LightTerm::Directional {
+                l,
+                illuminance,
+                color,
+            } => format!(
+                "{} * directional_light(n, v, {}, {material}, {})",
+                vec3(color),
+                vec3(l),
+                lit(illuminance)
+            ),
+        };
+        body += &format!("    radiance += {call};\n");
+    }
+    format!(
+        "\n// ---- composed by pbrcheck for {}: the sum of its lights\n\
+         fn {SHADE}(n: vec3<f32>, v: vec3<f32>, p: vec3<f32>, base_color: vec3<f32>, \
+         metallic: f32, perceptual_roughness: f32, reflectance: f32) -> vec3<f32> {{\n\
+         \x20   var radiance = vec3<f32>(0.0);\n{body}\x20   return radiance;\n}}\n",
+        scene.path.display()
+    )
+}
+
+/// The twin of `shade_scene`: the same sum over cpu_ref's kernels, on the pixel's inputs `x`
+/// in `shade_scene`'s parameter order.
+pub fn shade_twin<R: Real>(terms: &[LightTerm], x: &[R]) -> Vec3<R> {
+    let v3 = |i: usize| Vec3::new(x[i], x[i + 1], x[i + 2]);
+    let c3 = |a: [f32; 3]| Vec3::new(R::from_f32(a[0]), R::from_f32(a[1]), R::from_f32(a[2]));
+    let c = |a: f32| R::from_f32(a);
+    let (n, v, p, base_color) = (v3(0), v3(3), v3(6), v3(9));
+    let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
+    let mut radiance = Vec3::new(R::zero(), R::zero(), R::zero());
+    for t in terms {
+        let term = match *t {
+            LightTerm::Point {
+                position,
+                power,
+                inv_sqr_att_radius,
+                color,
+            } => {
+                point_light(
+                    n,
+                    v,
+                    c3(position) - p,
+                    base_color,
+                    metallic,
+                    roughness,
+                    reflectance,
+                    point_light_intensity(c(power)),
+                    c(inv_sqr_att_radius),
+                ) * c3(color)
+            }
+            LightTerm::Spot {
+                position,
+                spot_dir,
+                power,
+                inv_sqr_att_radius,
+                light_angle_scale,
+                light_angle_offset,
+                color,
+            } => {
+                spot_light(
+                    n,
+                    v,
+                    c3(position) - p,
+                    base_color,
+                    metallic,
+                    roughness,
+                    reflectance,
+                    spot_light_intensity(c(power)),
+                    c(inv_sqr_att_radius),
+                    c3(spot_dir),
+                    c(light_angle_scale),
+                    c(light_angle_offset),
+                ) * c3(color)
+            }
+            LightTerm::Directional {
+                l,
+                illuminance,
+                color,
+            } => {
+                directional_light(
+                    n,
+                    v,
+                    c3(l),
+                    base_color,
+                    metallic,
+                    roughness,
+                    reflectance,
+                    c(illuminance),
+                ) * c3(color)
+            }
+        };
+        radiance = radiance + term;
+    }
+    radiance
+}
+
+/// What a white Lambertian surface facing each light would reflect (E/π, summed, without the
+/// distance window): the radiance scale against which a pixel's envelope width is judged, as
+/// each kernel's `white` is for its cases.
+pub fn white(terms: &[LightTerm], p: [f32; 3]) -> f64 {
+    let d2 = |q: [f32; 3]| {
+        (0..3)
+            .map(|i| (q[i] as f64 - p[i] as f64).powi(2))
+            .sum::<f64>()
+    };
+    let pi = std::f64::consts::PI;
+    terms
+        .iter()
+        .map(|t| match *t {
+            LightTerm::Point {
+                position, power, ..
+            } => power as f64 / (4.0 * pi) / d2(position).max(1e-8) / pi,
+            LightTerm::Spot {
+                position, power, ..
+            } => power as f64 / pi / d2(position).max(1e-8) / pi,
+            LightTerm::Directional { illuminance, .. } => illuminance as f64 / pi,
+        })
+        .sum()
+}
+
+/// The lighting cosine of light `k`, as its kernel computes it: `scene_cosine_k(n, p)`.
+pub fn cosine_name(k: usize) -> String {
+    format!("scene_cosine_{k}")
+}
+
+/// The WGSL of each light's lighting cosine ⟨n·l⟩ at a pixel (n, p), the expression its kernel
+/// starts from (`dot(n, normalize(to_light))`, or `dot(n, l)` for the sun): interpreted with
+/// the envelope, it says where the cosine keeps too few bits for the pixel to be stable.
+pub fn cosines_wgsl(terms: &[LightTerm]) -> String {
+    let mut out = String::from("\n// ---- composed by pbrcheck: each light's ⟨n·l⟩ at a pixel\n");
+    for (k, t) in terms.iter().enumerate() {
+        let l = match *t {
+            LightTerm::Point { position, .. } | LightTerm::Spot { position, .. } => {
+                format!("normalize({} - p)", vec3(position))
+            }
+            LightTerm::Directional { l, .. } => vec3(l),
+        };
+        out += &format!(
+            "fn {}(n: vec3<f32>, p: vec3<f32>) -> f32 {{\n    return dot(n, {l});\n}}\n",
+            cosine_name(k)
+        );
+    }
+    out
+}
+
+/// The share of the pixel's budget (2⁻¹¹) a light's cosine may take: half; the other half is
+/// the BRDF's lobe and Fresnel, the share the light kernels' domains give them
+/// (kernel/domains.rs, two LIGHT_SHAREs).
+pub const COSINE_SHARE: f64 = 1.0 / 4096.0;
+
+/// Whether light `k`'s cosine envelope `(lo, hi)` leaves the pixel stable: the light does not
+/// reach it (hi ≤ 0: the kernel returns 0 there), or the cosine is surely positive and keeps
+/// its share of the budget. At a terminator the cosine's rounding (a few 2⁻²⁴ absolute, more in
+/// a general frame, where the products cancel) is a large part of a small cosine, and the
+/// light's whole term inherits it.
+pub fn cosine_stable(lo: f64, hi: f64) -> bool {
+    hi <= 0.0 || (lo > 0.0 && hi - lo <= COSINE_SHARE * hi)
+}

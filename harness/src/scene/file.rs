@@ -1,0 +1,402 @@
+//! The scene file: TOML, read with serde; every error names the file and line:column.
+
+use crate::{Error, Location};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use toml::Spanned;
+
+/// A scene as its file gives it, checked: every material a sphere or plane names exists, every
+/// vector that must be a direction has a length, every size is positive.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    pub path: PathBuf,
+    pub camera: Camera,
+    pub materials: Vec<Material>,
+    pub spheres: Vec<Sphere>,
+    pub planes: Vec<Plane>,
+    pub lights: Vec<Light>,
+}
+
+/// A pinhole camera.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Camera {
+    pub position: [f32; 3],
+    pub target: [f32; 3],
+    #[serde(default = "up")]
+    pub up: [f32; 3],
+    /// Vertical field of view, degrees.
+    #[serde(default = "fov")]
+    pub fov: f32,
+    /// Width and height in pixels.
+    pub size: [u32; 2],
+    /// Exposure of the previews (EV100, Lagarde & de Rousiers 2014, §5.1); the comparisons are
+    /// on radiance.
+    #[serde(default)]
+    pub ev100: f32,
+}
+
+fn up() -> [f32; 3] {
+    [0.0, 1.0, 0.0]
+}
+fn fov() -> f32 {
+    45.0
+}
+fn white() -> [f32; 3] {
+    [1.0, 1.0, 1.0]
+}
+fn half() -> f32 {
+    0.5
+}
+
+/// Filament's parametrization (base colour, metallic, perceptual roughness, reflectance).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Material {
+    pub name: String,
+    pub base_color: [f32; 3],
+    #[serde(default)]
+    pub metallic: f32,
+    pub roughness: f32,
+    #[serde(default = "half")]
+    pub reflectance: f32,
+}
+
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sphere {
+    pub center: [f32; 3],
+    pub radius: f32,
+    pub material: String,
+}
+
+/// An infinite plane through `point`, facing `normal`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Plane {
+    pub point: [f32; 3],
+    pub normal: [f32; 3],
+    pub material: String,
+}
+
+/// A punctual light in photometric units (Lagarde & de Rousiers 2014, §4.1).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+pub enum Light {
+    /// Luminous power in lumens; the attenuation radius in metres (none: the inverse square
+    /// law alone).
+    Point {
+        position: [f32; 3],
+        power: f32,
+        radius: Option<f32>,
+        #[serde(default = "white")]
+        color: [f32; 3],
+    },
+    /// `direction` is the cone's axis, away from the light; `inner` and `outer` the cone's
+    /// half-angles in degrees.
+    Spot {
+        position: [f32; 3],
+        direction: [f32; 3],
+        power: f32,
+        inner: f32,
+        outer: f32,
+        radius: Option<f32>,
+        #[serde(default = "white")]
+        color: [f32; 3],
+    },
+    /// The sun: `direction` toward it, illuminance in lux at normal incidence.
+    Directional {
+        direction: [f32; 3],
+        illuminance: f32,
+        #[serde(default = "white")]
+        color: [f32; 3],
+    },
+}
+
+/// A row of spheres over one material parameter: `count` spheres from `start` by `step`, the
+/// parameter from `from` to `to` (the seed report's rows over roughness in one entry).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Sweep {
+    parameter: String,
+    from: f32,
+    to: f32,
+    count: u32,
+    start: [f32; 3],
+    step: [f32; 3],
+    radius: f32,
+    material: String,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct SceneFile {
+    camera: Spanned<Camera>,
+    #[serde(default)]
+    material: Vec<Spanned<Material>>,
+    #[serde(default)]
+    sphere: Vec<Spanned<Sphere>>,
+    #[serde(default)]
+    plane: Vec<Spanned<Plane>>,
+    #[serde(default)]
+    light: Vec<Spanned<Light>>,
+    #[serde(default)]
+    sweep: Vec<Spanned<Sweep>>,
+}
+
+/// The most pixels a scene renders: each is a case the CPU interprets twice (about 10⁶ a
+/// second on two cores), so 4 Mpx is a few seconds a light.
+pub const MAX_PIXELS: u64 = 1 << 22;
+
+impl Scene {
+    pub fn load(path: &Path) -> Result<Scene, Error> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| Error::input(format!("{}: cannot read: {e}", path.display())))?;
+        Scene::parse(path, &text)
+    }
+
+    /// `text` as the scene file `path`.
+    pub fn parse(path: &Path, text: &str) -> Result<Scene, Error> {
+        let at = |offset: usize| locate(path, text, offset);
+        let fail = |offset: usize, message: String| Error::Input {
+            at: Some(at(offset)),
+            message,
+        };
+        let file: SceneFile = toml::from_str(text).map_err(|e| Error::Input {
+            at: e.span().map(|s| at(s.start)),
+            message: e.message().to_string(),
+        })?;
+        let camera_at = file.camera.span().start;
+        let camera = file.camera.into_inner();
+        let [w, h] = camera.size;
+        if w == 0 || h == 0 || w as u64 * h as u64 > MAX_PIXELS {
+            return Err(fail(
+                camera_at,
+                format!("camera size {w} × {h}: at least 1 × 1 and at most {MAX_PIXELS} pixels"),
+            ));
+        }
+        if !(camera.fov > 0.0 && camera.fov < 180.0) {
+            return Err(fail(
+                camera_at,
+                format!("camera fov {}: in (0°, 180°)", camera.fov),
+            ));
+        }
+        let forward = sub(camera.target, camera.position);
+        if !is_direction(forward) || !is_direction(cross(forward, camera.up)) {
+            return Err(fail(
+                camera_at,
+                "camera: the target must differ from the position, and up from the view direction"
+                    .into(),
+            ));
+        }
+        let mut materials = Vec::new();
+        for m in &file.material {
+            let s = m.span().start;
+            let m = m.get_ref();
+            let unit = |x: f32| (0.0..=1.0).contains(&x);
+            if !(m.base_color.iter().all(|&c| unit(c))
+                && unit(m.metallic)
+                && unit(m.roughness)
+                && unit(m.reflectance))
+            {
+                return Err(fail(
+                    s,
+                    format!(
+                        "material {:?}: base_color, metallic, roughness and reflectance in [0, 1]",
+                        m.name
+                    ),
+                ));
+            }
+            if materials.iter().any(|o: &Material| o.name == m.name) {
+                return Err(fail(s, format!("material {:?} defined twice", m.name)));
+            }
+            materials.push(m.clone());
+        }
+        let material = |name: &str, s: usize| {
+            if materials.iter().any(|m| m.name == name) {
+                Ok(())
+            } else {
+                Err(fail(s, format!("no material {name:?}")))
+            }
+        };
+        let mut spheres = Vec::new();
+        for sp in &file.sphere {
+            let s = sp.span().start;
+            let sp = sp.get_ref();
+            material(&sp.material, s)?;
+            if !(sp.radius > 0.0 && sp.radius.is_finite() && finite(sp.center)) {
+                return Err(fail(
+                    s,
+                    "sphere: a finite center and a positive radius".into(),
+                ));
+            }
+            spheres.push(sp.clone());
+        }
+        let mut planes = Vec::new();
+        for p in &file.plane {
+            let s = p.span().start;
+            let p = p.get_ref();
+            material(&p.material, s)?;
+            if !is_direction(p.normal) || !finite(p.point) {
+                return Err(fail(s, "plane: a finite point and a nonzero normal".into()));
+            }
+            planes.push(Plane {
+                normal: normalize(p.normal),
+                ..p.clone()
+            });
+        }
+        let mut swept = Vec::new();
+        for sw in &file.sweep {
+            let s = sw.span().start;
+            let sw = sw.get_ref();
+            material(&sw.material, s)?;
+            let base = materials
+                .iter()
+                .find(|m| m.name == sw.material)
+                .unwrap()
+                .clone();
+            if !(1..=64).contains(&sw.count) || sw.radius.is_nan() || sw.radius <= 0.0 {
+                return Err(fail(
+                    s,
+                    "sweep: 1 to 64 spheres of a positive radius".into(),
+                ));
+            }
+            if !((0.0..=1.0).contains(&sw.from) && (0.0..=1.0).contains(&sw.to)) {
+                return Err(fail(s, "sweep: from and to in [0, 1]".into()));
+            }
+            for k in 0..sw.count {
+                let t = if sw.count == 1 {
+                    0.0
+                } else {
+                    k as f32 / (sw.count - 1) as f32
+                };
+                let x = sw.from + (sw.to - sw.from) * t;
+                let mut m = base.clone();
+                match sw.parameter.as_str() {
+                    "roughness" => m.roughness = x,
+                    "metallic" => m.metallic = x,
+                    "reflectance" => m.reflectance = x,
+                    other => {
+                        return Err(fail(
+                            s,
+                            format!(
+                                "sweep parameter {other:?}: roughness, metallic or reflectance"
+                            ),
+                        ))
+                    }
+                }
+                m.name = format!("{} ({} {x:.3})", base.name, sw.parameter);
+                let center = [0, 1, 2].map(|i| sw.start[i] + sw.step[i] * k as f32);
+                swept.push((m, center, sw.radius));
+            }
+        }
+        for (m, center, radius) in swept {
+            spheres.push(Sphere {
+                center,
+                radius,
+                material: m.name.clone(),
+            });
+            materials.push(m);
+        }
+        let mut lights = Vec::new();
+        for l in &file.light {
+            let s = l.span().start;
+            let light = l.get_ref().clone();
+            let ok = match &light {
+                Light::Point {
+                    position,
+                    power,
+                    radius,
+                    ..
+                } => {
+                    finite(*position)
+                        && (0.0..f32::INFINITY).contains(power)
+                        && radius.is_none_or(|r| r > 0.0)
+                }
+                Light::Spot {
+                    position,
+                    direction,
+                    power,
+                    inner,
+                    outer,
+                    radius,
+                    ..
+                } => {
+                    finite(*position)
+                        && is_direction(*direction)
+                        && (0.0..f32::INFINITY).contains(power)
+                        && 0.0 <= *inner
+                        && inner < outer
+                        && *outer <= 90.0
+                        && radius.is_none_or(|r| r > 0.0)
+                }
+                Light::Directional {
+                    direction,
+                    illuminance,
+                    ..
+                } => is_direction(*direction) && (0.0..f32::INFINITY).contains(illuminance),
+            };
+            if !ok {
+                return Err(fail(
+                    s,
+                    "light: finite positions, nonzero directions, power and illuminance ≥ 0, \
+                     radius > 0, 0 ≤ inner < outer ≤ 90°"
+                        .into(),
+                ));
+            }
+            lights.push(light);
+        }
+        if spheres.is_empty() && planes.is_empty() {
+            return Err(fail(0, "the scene has no sphere, plane or sweep".into()));
+        }
+        Ok(Scene {
+            path: path.to_path_buf(),
+            camera,
+            materials,
+            spheres,
+            planes,
+            lights,
+        })
+    }
+
+    pub fn material_index(&self, name: &str) -> usize {
+        self.materials
+            .iter()
+            .position(|m| m.name == name)
+            .expect("a checked scene's materials exist")
+    }
+}
+
+fn locate(path: &Path, text: &str, offset: usize) -> Location {
+    let offset = offset.min(text.len());
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.chars().rev().take_while(|&c| c != '\n').count() + 1;
+    Location {
+        file: path.to_path_buf(),
+        line,
+        column,
+    }
+}
+
+pub fn sub(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
+}
+pub fn cross(a: [f32; 3], b: [f32; 3]) -> [f32; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+pub fn normalize(a: [f32; 3]) -> [f32; 3] {
+    let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    [a[0] / l, a[1] / l, a[2] / l]
+}
+fn finite(a: [f32; 3]) -> bool {
+    a.iter().all(|x| x.is_finite())
+}
+fn is_direction(a: [f32; 3]) -> bool {
+    let l2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+    finite(a) && l2 > 1e-12 && l2.is_finite()
+}

@@ -1,0 +1,107 @@
+// pbrcheck's G-buffer pass: each object is rasterized (a sphere as its bounding cube, a plane as
+// a full-screen triangle) and ray cast in the fragment stage, so that a sphere is exact, not a
+// tessellation; the depth test keeps the nearest hit. Per pixel: the hit point, the normal and
+// the material, and the view vector.
+
+struct Camera {
+    eye: vec4<f32>,
+    // unit vectors; right.w and up.w are tan(fov/2)·aspect and tan(fov/2)
+    right: vec4<f32>,
+    up: vec4<f32>,
+    forward: vec4<f32>,
+    // width, height in pixels
+    size: vec4<f32>,
+}
+
+// a: (center, radius) of a sphere or (point, 0) of a plane; b: (normal, kind) with kind 0 for a
+// sphere and 1 for a plane; c.x: the material's index
+struct Object {
+    a: vec4<f32>,
+    b: vec4<f32>,
+    c: vec4<f32>,
+}
+
+@group(0) @binding(0) var<uniform> camera: Camera;
+@group(0) @binding(1) var<storage, read> objects: array<Object>;
+
+struct Varying {
+    @builtin(position) position: vec4<f32>,
+    @location(0) @interpolate(flat) object: u32,
+}
+
+fn corner(i: u32) -> vec3<f32> {
+    return vec3<f32>(f32(i & 1u), f32((i >> 1u) & 1u), f32((i >> 2u) & 1u)) * 2.0 - 1.0;
+}
+
+// the 12 triangles of a cube over its 8 corners
+const CUBE = array<u32, 36>(
+    0u, 1u, 3u, 0u, 3u, 2u, 4u, 6u, 7u, 4u, 7u, 5u,
+    0u, 4u, 5u, 0u, 5u, 1u, 2u, 3u, 7u, 2u, 7u, 6u,
+    0u, 2u, 6u, 0u, 6u, 4u, 1u, 5u, 7u, 1u, 7u, 3u,
+);
+
+@vertex
+fn vs(@builtin(vertex_index) k: u32, @builtin(instance_index) o: u32) -> Varying {
+    let object = objects[o];
+    var out: Varying;
+    out.object = o;
+    if (object.b.w == 1.0) {
+        // a full-screen triangle; its other 33 vertices collapse onto one point
+        let i = min(k, 3u);
+        let xy = vec2<f32>(f32((i << 1u) & 2u), f32(i & 2u)) * 2.0 - 1.0;
+        out.position = select(vec4<f32>(xy, 0.5, 1.0), vec4<f32>(0.0, 0.0, 0.5, 1.0), k >= 3u);
+        return out;
+    }
+    // a little larger than the sphere's bounding cube, so that no edge pixel is lost
+    let q = object.a.xyz + corner(CUBE[k]) * object.a.w * 1.01;
+    let rel = q - camera.eye.xyz;
+    let z = dot(rel, camera.forward.xyz);
+    let x = dot(rel, camera.right.xyz) / camera.right.w;
+    let y = dot(rel, camera.up.xyz) / camera.up.w;
+    out.position = vec4<f32>(x, y, 0.0, z);
+    return out;
+}
+
+struct GBuffer {
+    @location(0) position: vec4<f32>,
+    @location(1) normal: vec4<f32>,
+    @location(2) view: vec4<f32>,
+    @builtin(frag_depth) depth: f32,
+}
+
+@fragment
+fn fs(in: Varying) -> GBuffer {
+    let object = objects[in.object];
+    let ndc = vec2<f32>(2.0 * in.position.x / camera.size.x - 1.0, 1.0 - 2.0 * in.position.y / camera.size.y);
+    let d = normalize(camera.forward.xyz + ndc.x * camera.right.w * camera.right.xyz + ndc.y * camera.up.w * camera.up.xyz);
+    let eye = camera.eye.xyz;
+    var t = -1.0;
+    var n = vec3<f32>(0.0);
+    if (object.b.w == 1.0) {
+        let denom = dot(d, object.b.xyz);
+        t = dot(object.a.xyz - eye, object.b.xyz) / denom;
+        n = object.b.xyz;
+    } else {
+        let oc = eye - object.a.xyz;
+        let b = dot(oc, d);
+        let c = dot(oc, oc) - object.a.w * object.a.w;
+        let disc = b * b - c;
+        if (disc < 0.0) {
+            discard;
+        }
+        t = -b - sqrt(disc);
+        if (t <= 0.0) {
+            t = -b + sqrt(disc);
+        }
+        n = normalize(eye + t * d - object.a.xyz);
+    }
+    if (!(t > 0.0) || t > 1e30) {
+        discard;
+    }
+    var out: GBuffer;
+    out.position = vec4<f32>(eye + t * d, 1.0);
+    out.normal = vec4<f32>(n, object.c.x);
+    out.view = vec4<f32>(-d, 0.0);
+    out.depth = t / (t + 1.0);
+    return out;
+}

@@ -1,0 +1,278 @@
+//! The G-buffer on the GPU: a render pipeline (vertex and fragment stages, depth test) over the
+//! scene's objects, read back per pixel.
+
+use super::file::{cross, normalize, sub, Scene};
+use crate::gpu::Gpu;
+use crate::Error;
+
+/// What the G-buffer holds for one pixel that sees an object (f32, as the GPU wrote it).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Texel {
+    pub position: [f32; 3],
+    pub normal: [f32; 3],
+    pub view: [f32; 3],
+    pub material: usize,
+}
+
+/// The G-buffer: `width × height` pixels, top row first; `None` where no object is seen.
+pub struct GBuffer {
+    pub width: usize,
+    pub height: usize,
+    pub texels: Vec<Option<Texel>>,
+}
+
+/// The camera's frame as the G-buffer pass reads it (gbuffer.wgsl's `Camera`).
+pub fn camera_uniform(scene: &Scene) -> [f32; 20] {
+    let c = &scene.camera;
+    let forward = normalize(sub(c.target, c.position));
+    let right = normalize(cross(forward, c.up));
+    let up = cross(right, forward);
+    let tan_half = (c.fov.to_radians() * 0.5).tan();
+    let aspect = c.size[0] as f32 / c.size[1] as f32;
+    let p = c.position;
+    [
+        p[0],
+        p[1],
+        p[2],
+        1.0, //
+        right[0],
+        right[1],
+        right[2],
+        tan_half * aspect, //
+        up[0],
+        up[1],
+        up[2],
+        tan_half, //
+        forward[0],
+        forward[1],
+        forward[2],
+        0.0, //
+        c.size[0] as f32,
+        c.size[1] as f32,
+        0.0,
+        0.0,
+    ]
+}
+
+const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
+
+/// Rasterize `scene` into its G-buffer on `gpu`.
+pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
+    use wgpu::util::DeviceExt;
+    let (w, h) = (scene.camera.size[0], scene.camera.size[1]);
+    let max = gpu.limits.max_texture_dimension_2d;
+    if w > max || h > max {
+        return Err(Error::input(format!(
+            "{}: camera size {w} × {h}: this adapter renders at most {max} pixels a side",
+            scene.path.display()
+        )));
+    }
+    let mut objects: Vec<f32> = Vec::new();
+    for s in &scene.spheres {
+        let m = scene.material_index(&s.material) as f32;
+        let [x, y, z] = s.center;
+        objects.extend([x, y, z, s.radius, 0.0, 0.0, 0.0, 0.0, m, 0.0, 0.0, 0.0]);
+    }
+    for p in &scene.planes {
+        let m = scene.material_index(&p.material) as f32;
+        let ([x, y, z], [nx, ny, nz]) = (p.point, p.normal);
+        objects.extend([x, y, z, 0.0, nx, ny, nz, 1.0, m, 0.0, 0.0, 0.0]);
+    }
+    let count = (objects.len() / 12) as u32;
+    let device = &gpu.device;
+    let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some("pbrcheck G-buffer"),
+        source: wgpu::ShaderSource::Wgsl(include_str!("gbuffer.wgsl").into()),
+    });
+    let camera = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("pbrcheck camera"),
+        contents: bytemuck::cast_slice(&camera_uniform(scene)),
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    let objects = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("pbrcheck objects"),
+        contents: bytemuck::cast_slice(&objects),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
+    // position, normal and material, view vector
+    let target = Some(wgpu::ColorTargetState {
+        format: FORMAT,
+        blend: None,
+        write_mask: wgpu::ColorWrites::ALL,
+    });
+    let targets = [target.clone(), target.clone(), target];
+    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some("pbrcheck G-buffer"),
+        layout: None,
+        vertex: wgpu::VertexState {
+            module: &module,
+            entry_point: Some("vs"),
+            compilation_options: Default::default(),
+            buffers: &[],
+        },
+        primitive: wgpu::PrimitiveState::default(),
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: wgpu::TextureFormat::Depth32Float,
+            depth_write_enabled: Some(true),
+            depth_compare: Some(wgpu::CompareFunction::Less),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module: &module,
+            entry_point: Some("fs"),
+            compilation_options: Default::default(),
+            targets: &targets,
+        }),
+        multiview_mask: None,
+        cache: None,
+    });
+    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: None,
+        layout: &pipeline.get_bind_group_layout(0),
+        entries: &[
+            wgpu::BindGroupEntry {
+                binding: 0,
+                resource: camera.as_entire_binding(),
+            },
+            wgpu::BindGroupEntry {
+                binding: 1,
+                resource: objects.as_entire_binding(),
+            },
+        ],
+    });
+    let extent = wgpu::Extent3d {
+        width: w,
+        height: h,
+        depth_or_array_layers: 1,
+    };
+    let texture = |format, usage| {
+        device.create_texture(&wgpu::TextureDescriptor {
+            label: None,
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format,
+            usage,
+            view_formats: &[],
+        })
+    };
+    let usage = wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC;
+    let planes: Vec<wgpu::Texture> = (0..3).map(|_| texture(FORMAT, usage)).collect();
+    let depth = texture(
+        wgpu::TextureFormat::Depth32Float,
+        wgpu::TextureUsages::RENDER_ATTACHMENT,
+    );
+    let views: Vec<wgpu::TextureView> = planes
+        .iter()
+        .map(|t| t.create_view(&Default::default()))
+        .collect();
+    let depth_view = depth.create_view(&Default::default());
+    let row = (w as u64 * 16).div_ceil(256) * 256;
+    let readback: Vec<wgpu::Buffer> = (0..3)
+        .map(|_| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some("pbrcheck G-buffer read-back"),
+                size: row * h as u64,
+                usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+                mapped_at_creation: false,
+            })
+        })
+        .collect();
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    let mut enc = device.create_command_encoder(&Default::default());
+    {
+        let attachments: Vec<Option<wgpu::RenderPassColorAttachment>> = views
+            .iter()
+            .map(|view| {
+                Some(wgpu::RenderPassColorAttachment {
+                    view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color::TRANSPARENT),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })
+            })
+            .collect();
+        let mut pass = enc.begin_render_pass(&wgpu::RenderPassDescriptor {
+            label: Some("pbrcheck G-buffer"),
+            color_attachments: &attachments,
+            depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                view: &depth_view,
+                depth_ops: Some(wgpu::Operations {
+                    load: wgpu::LoadOp::Clear(1.0),
+                    store: wgpu::StoreOp::Discard,
+                }),
+                stencil_ops: None,
+            }),
+            timestamp_writes: None,
+            occlusion_query_set: None,
+            multiview_mask: None,
+        });
+        pass.set_pipeline(&pipeline);
+        pass.set_bind_group(0, &bind, &[]);
+        pass.draw(0..36, 0..count);
+    }
+    for (t, b) in planes.iter().zip(&readback) {
+        enc.copy_texture_to_buffer(
+            wgpu::TexelCopyTextureInfo {
+                texture: t,
+                mip_level: 0,
+                origin: wgpu::Origin3d::ZERO,
+                aspect: wgpu::TextureAspect::All,
+            },
+            wgpu::TexelCopyBufferInfo {
+                buffer: b,
+                layout: wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(row as u32),
+                    rows_per_image: Some(h),
+                },
+            },
+            extent,
+        );
+    }
+    gpu.queue.submit([enc.finish()]);
+    if let Some(e) = pollster::block_on(scope.pop()) {
+        return Err(Error::Internal(format!("the G-buffer pass: {e}")));
+    }
+    let mut data: Vec<Vec<f32>> = Vec::new();
+    for b in &readback {
+        let slice = b.slice(..);
+        slice.map_async(wgpu::MapMode::Read, |_| {});
+        let _ = device.poll(wgpu::PollType::wait_indefinitely());
+        let bytes = slice
+            .get_mapped_range()
+            .map_err(|e| Error::Internal(format!("the G-buffer read-back: {e}")))?;
+        let mut plane = Vec::with_capacity(w as usize * h as usize * 4);
+        for j in 0..h as usize {
+            let start = j * row as usize;
+            plane.extend_from_slice(bytemuck::cast_slice::<u8, f32>(
+                &bytes[start..start + w as usize * 16],
+            ));
+        }
+        drop(bytes);
+        b.unmap();
+        data.push(plane);
+    }
+    let texels = (0..(w * h) as usize)
+        .map(|i| {
+            let px = |k: usize| [data[k][4 * i], data[k][4 * i + 1], data[k][4 * i + 2]];
+            (data[0][4 * i + 3] == 1.0).then(|| Texel {
+                position: px(0),
+                normal: px(1),
+                view: px(2),
+                material: data[1][4 * i + 3] as usize,
+            })
+        })
+        .collect();
+    Ok(GBuffer {
+        width: w as usize,
+        height: h as usize,
+        texels,
+    })
+}

@@ -1,0 +1,247 @@
+//! A scene rendered on the GPU and by the CPU reference, every pixel judged like a kernel's case.
+//!
+//! The GPU rasterizes the G-buffer (raster.rs) and shades it with the composed function
+//! `shade_scene` in the generated compute wrapper; the CPU reads the G-buffer back and, on the
+//! very f32 inputs the GPU shaded, interprets the same function's naga IR (envelope and interval)
+//! and evaluates the cpu_ref twins composed the same way. For punctual lights there is no
+//! integral to approximate: the reference is the ground truth.
+
+use super::compose::{
+    cosine_name, cosine_stable, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
+    LightTerm, SHADE, SHADE_INPUTS,
+};
+use super::file::Scene;
+use super::raster::{rasterize, GBuffer};
+use crate::check::{interpret, judge, Verdict, CPU_CHUNK};
+use crate::gpu::wrapper::compile_wrapper;
+use crate::gpu::Gpu;
+use crate::kernel::HALF_FLOAT_BUDGET;
+use crate::shader::{Program, Source};
+use crate::Error;
+use rayon::prelude::*;
+use wgsl_cpu::{Envelope, Interval, Real};
+
+/// One pixel that sees an object: where it is, its inputs, and what each side gave.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct Pixel {
+    pub x: usize,
+    pub y: usize,
+    /// `shade_scene`'s arguments: n, v, p, base_color, metallic, perceptual_roughness,
+    /// reflectance.
+    pub inputs: Vec<f32>,
+    pub gpu: [f32; 3],
+    pub envelope: [(f64, f64); 3],
+    pub reference: [f64; 3],
+    pub verdict: Verdict,
+}
+
+/// A scene's render and its verdicts.
+pub struct SceneRender {
+    pub width: usize,
+    pub height: usize,
+    /// The kernels `shade_scene` calls: the effects this scene needs.
+    pub effects: Vec<&'static str>,
+    /// The composed WGSL, as the GPU ran it (library and `shade_scene`).
+    pub wgsl: String,
+    /// Per pixel, top row first; `None` where no object is seen (radiance 0 on both sides).
+    pub pixels: Vec<Option<Pixel>>,
+}
+
+/// Counts of the verdicts over the pixels that see an object.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct PixelCounts {
+    pub pixels: usize,
+    /// Where stability is judged: every light's cosine keeps its share of the budget
+    /// (`compose::cosine_stable`).
+    pub in_domain: usize,
+    pub judged: usize,
+    pub conformance_failures: usize,
+    pub correctness_failures: usize,
+    pub stability_failures: usize,
+    pub indeterminate: usize,
+    pub worst_ulp: f64,
+}
+
+impl SceneRender {
+    pub fn counts(&self) -> PixelCounts {
+        let mut c = PixelCounts::default();
+        for p in self.pixels.iter().flatten() {
+            let v = &p.verdict;
+            c.pixels += 1;
+            c.in_domain += v.in_domain as usize;
+            c.judged += v.judged as usize;
+            c.conformance_failures += (v.judged && !v.conformance) as usize;
+            c.correctness_failures += (v.judged && !v.correctness) as usize;
+            c.stability_failures += (v.in_domain && !v.stability) as usize;
+            c.indeterminate += v.indeterminate as usize;
+            c.worst_ulp = c.worst_ulp.max(v.ulp);
+        }
+        c
+    }
+
+    /// Every pixel passes conformance, correctness and stability.
+    pub fn passed(&self) -> bool {
+        let c = self.counts();
+        c.conformance_failures + c.correctness_failures + c.stability_failures == 0
+    }
+
+    /// The pixels that fail a verdict, worst ULP first.
+    pub fn failing(&self) -> Vec<&Pixel> {
+        let mut f: Vec<&Pixel> = self
+            .pixels
+            .iter()
+            .flatten()
+            .filter(|p| {
+                let v = &p.verdict;
+                (v.judged && !(v.conformance && v.correctness)) || (v.in_domain && !v.stability)
+            })
+            .collect();
+        f.sort_by(|a, b| b.verdict.ulp.total_cmp(&a.verdict.ulp));
+        f
+    }
+}
+
+/// The names of the kernels the lights call, once each.
+fn effects(terms: &[LightTerm]) -> Vec<&'static str> {
+    let mut e: Vec<&'static str> = terms
+        .iter()
+        .map(|t| match t {
+            LightTerm::Point { .. } => "point_light",
+            LightTerm::Spot { .. } => "spot_light",
+            LightTerm::Directional { .. } => "directional_light",
+        })
+        .collect();
+    e.sort();
+    e.dedup();
+    e
+}
+
+/// The shade function's inputs for each pixel that sees an object.
+fn inputs(scene: &Scene, g: &GBuffer) -> Vec<(usize, Vec<f32>)> {
+    g.texels
+        .iter()
+        .enumerate()
+        .filter_map(|(i, t)| {
+            let t = t.as_ref()?;
+            let m = &scene.materials[t.material];
+            let mut x = Vec::with_capacity(SHADE_INPUTS);
+            x.extend(t.normal);
+            x.extend(t.view);
+            x.extend(t.position);
+            x.extend(m.base_color);
+            x.extend([m.metallic, m.roughness, m.reflectance]);
+            Some((i, x))
+        })
+        .collect()
+}
+
+/// Render `scene` with `library` (the shipped shaders or the user's) and judge every pixel;
+/// `progress` hears what is being done.
+pub fn render(
+    gpu: &Gpu,
+    library: &Source,
+    scene: &Scene,
+    progress: &dyn Fn(&str),
+) -> Result<SceneRender, Error> {
+    let terms = light_terms(scene);
+    let mut source = library.clone();
+    source.push(
+        format!("{} (composed)", scene.path.display()),
+        &(shade_wgsl(scene, &terms) + &cosines_wgsl(&terms)),
+    );
+    let program = Program::compile(source)?;
+    let composed = |name: &str| {
+        program
+            .reflect(name)
+            .ok_or_else(|| Error::Internal(format!("{name} is not in the composed module")))
+    };
+    let reflected = composed(SHADE)?;
+    let cosines = (0..terms.len())
+        .map(|k| composed(&cosine_name(k)))
+        .collect::<Result<Vec<_>, _>>()?;
+    progress("G-buffer");
+    let g = rasterize(gpu, scene)?;
+    let cases = inputs(scene, &g);
+    let args: Vec<f32> = cases.iter().flat_map(|(_, x)| x.iter().copied()).collect();
+    let n = cases.len();
+    progress("shading on the GPU");
+    let (kernel, wgsl) = compile_wrapper(&program, &reflected, SHADE, gpu)?;
+    let out = if n == 0 {
+        vec![]
+    } else {
+        gpu.run(&kernel, &args, n)
+    };
+    progress("the CPU reference");
+    let judged: Vec<Result<Vec<Pixel>, Error>> = cases
+        .par_chunks(CPU_CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let m = chunk.len();
+            let start = k * CPU_CHUNK;
+            let a = &args[start * SHADE_INPUTS..(start + m) * SHADE_INPUTS];
+            let env = interpret::<Envelope>(&program, &reflected, a, m)?;
+            let math = interpret::<Interval>(&program, &reflected, a, m)?;
+            // each light's cosine at each pixel: (n, p)
+            let np: Vec<f32> = chunk
+                .iter()
+                .flat_map(|(_, x)| [x[0], x[1], x[2], x[6], x[7], x[8]])
+                .collect();
+            let mut stable = vec![true; m];
+            for c in &cosines {
+                let e = interpret::<Envelope>(&program, c, &np, m)?;
+                for (s, e) in stable.iter_mut().zip(&e) {
+                    *s &= cosine_stable(e.lo, e.hi);
+                }
+            }
+            Ok(chunk
+                .iter()
+                .enumerate()
+                .map(|(j, (i, x))| {
+                    let gpu_px = [0, 1, 2].map(|c| out[(start + j) * 3 + c]);
+                    let xi: Vec<Interval> = x.iter().map(|&v| Interval::from_f32(v)).collect();
+                    let xf: Vec<f64> = x.iter().map(|&v| v as f64).collect();
+                    let r = shade_twin(&terms, &xi).to_array();
+                    let rv = shade_twin(&terms, &xf).to_array();
+                    let e = &env[j * 3..j * 3 + 3];
+                    let ma = &math[j * 3..j * 3 + 3];
+                    let white = white(&terms, [x[6], x[7], x[8]]);
+                    let in_domain = stable[j];
+                    let verdict = judge(
+                        &gpu_px,
+                        e,
+                        ma,
+                        &r,
+                        &rv,
+                        HALF_FLOAT_BUDGET,
+                        in_domain,
+                        white,
+                        false,
+                    );
+                    Pixel {
+                        x: i % g.width,
+                        y: i / g.width,
+                        inputs: x.clone(),
+                        gpu: gpu_px,
+                        envelope: [0, 1, 2].map(|c| (e[c].lo, e[c].hi)),
+                        reference: rv,
+                        verdict,
+                    }
+                })
+                .collect())
+        })
+        .collect();
+    let mut pixels: Vec<Option<Pixel>> = vec![None; g.width * g.height];
+    for chunk in judged {
+        for p in chunk? {
+            let i = p.y * g.width + p.x;
+            pixels[i] = Some(p);
+        }
+    }
+    Ok(SceneRender {
+        width: g.width,
+        height: g.height,
+        effects: effects(&terms),
+        wgsl,
+        pixels,
+    })
+}

@@ -1,0 +1,294 @@
+//! Scenes: the shipped scene renders with every pixel passing; the G-buffer sees what an
+//! independent ray caster sees; a wrong shading function fails the scene where it is wrong;
+//! a scene file with errors names its line and column.
+
+mod common;
+
+use harness::scene::{render, Scene};
+use harness::shader::{mutated_library, Source};
+use std::path::Path;
+
+fn roughness_scene() -> Scene {
+    Scene::load(Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/roughness.toml"
+    )))
+    .unwrap()
+}
+
+/// The nearest hit of the pixel (x, y)'s ray in f64, and by how much the ray clears the nearest
+/// silhouette (its distance from a sphere's edge over the radius, or from a plane's horizon
+/// over the distance): None where it sees nothing.
+fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
+    let c = &scene.camera;
+    let f64v = |a: [f32; 3]| a.map(|v| v as f64);
+    let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
+    let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+    let norm = |a: [f64; 3]| {
+        let l = dot(a, a).sqrt();
+        a.map(|v| v / l)
+    };
+    let cross = |a: [f64; 3], b: [f64; 3]| {
+        [
+            a[1] * b[2] - a[2] * b[1],
+            a[2] * b[0] - a[0] * b[2],
+            a[0] * b[1] - a[1] * b[0],
+        ]
+    };
+    let eye = f64v(c.position);
+    let forward = norm(sub(f64v(c.target), eye));
+    let right = norm(cross(forward, f64v(c.up)));
+    let up = cross(right, forward);
+    let t = ((c.fov as f64).to_radians() * 0.5).tan();
+    let aspect = c.size[0] as f64 / c.size[1] as f64;
+    let nx = 2.0 * (x as f64 + 0.5) / c.size[0] as f64 - 1.0;
+    let ny = 1.0 - 2.0 * (y as f64 + 0.5) / c.size[1] as f64;
+    let d = norm([0, 1, 2].map(|i| forward[i] + nx * t * aspect * right[i] + ny * t * up[i]));
+    let mut best: Option<f64> = None;
+    let mut clearance = f64::INFINITY;
+    for s in &scene.spheres {
+        let oc = sub(eye, f64v(s.center));
+        let r = s.radius as f64;
+        let b = dot(oc, d);
+        let miss = (dot(oc, oc) - b * b).sqrt();
+        clearance = clearance.min((miss - r).abs() / r);
+        let disc = b * b - (dot(oc, oc) - r * r);
+        if disc >= 0.0 {
+            let hit = -b - disc.sqrt();
+            if hit > 0.0 && best.is_none_or(|t| hit < t) {
+                best = Some(hit);
+            }
+        }
+    }
+    for p in &scene.planes {
+        let n = f64v(p.normal);
+        let denom = dot(d, n);
+        clearance = clearance.min(denom.abs());
+        let hit = dot(sub(f64v(p.point), eye), n) / denom;
+        if hit > 0.0 && hit.is_finite() && best.is_none_or(|t| hit < t) {
+            best = Some(hit);
+        }
+    }
+    (best, clearance)
+}
+
+#[test]
+fn the_shipped_scene_renders_and_every_pixel_passes() {
+    let scene = roughness_scene();
+    let r = render(common::gpu(), &Source::shipped(), &scene, &|_| {}).unwrap();
+    let c = r.counts();
+    assert!(r.passed(), "{c:?}");
+    assert_eq!(r.effects, ["directional_light", "point_light"]);
+    // Which pixels see an object, and how far away, as an f64 ray caster finds them. The GPU
+    // casts in f32: its ray direction is off by a few 1e-7 radians, which moves a hit by
+    // under 1e-5 of the radius at these distances (under 8 m), so a pixel whose ray clears
+    // every silhouette by more than 1e-3 (of the radius, or in the cosine of a plane's
+    // horizon) must agree; the rest are the edges.
+    let mut edges = 0;
+    for y in 0..r.height {
+        for x in 0..r.width {
+            let (hit, clearance) = ray_cast(&scene, x, y);
+            let got = &r.pixels[y * r.width + x];
+            if clearance <= 1e-3 {
+                edges += 1;
+                continue;
+            }
+            match (hit, got) {
+                (None, None) => {}
+                (Some(t), Some(p)) => {
+                    // the hit point's distance from the eye: the f32 ray direction is off by
+                    // at most a few 2⁻²⁴ radians (a normalize of three scaled unit vectors),
+                    // which moves the hit along the ray by t · 4 · 2⁻²⁴ / clearance (the
+                    // grazing cosine of a plane, or the edge distance of a sphere), and the
+                    // hit point's rounding adds 2⁻²⁴ t; four times that
+                    let e = scene.camera.position.map(|v| v as f64);
+                    let q = [p.inputs[6], p.inputs[7], p.inputs[8]];
+                    let dist = (0..3)
+                        .map(|i| (q[i] as f64 - e[i]).powi(2))
+                        .sum::<f64>()
+                        .sqrt();
+                    let bound = t * (4.0 + 16.0 / clearance) / (1u64 << 24) as f64;
+                    assert!((dist - t).abs() <= bound, "({x}, {y}): {dist} vs {t}");
+                }
+                (a, b) => panic!(
+                    "({x}, {y}): the ray caster sees {a:?}, the G-buffer {:?}",
+                    b.is_some()
+                ),
+            }
+        }
+    }
+    assert!(edges < r.width * r.height / 20, "{edges} edge pixels");
+    assert!(c.pixels > r.width * r.height / 2, "{c:?}");
+}
+
+#[test]
+fn every_shipped_scene_passes() {
+    let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "toml") {
+            let scene = Scene::load(&path).unwrap();
+            let r = render(common::gpu(), &Source::shipped(), &scene, &|_| {}).unwrap();
+            assert!(r.passed(), "{}: {:?}", path.display(), r.counts());
+            seen += 1;
+        }
+    }
+    assert!(seen >= 2);
+}
+
+#[test]
+fn a_wrong_distribution_fails_the_scene_in_correctness() {
+    // D_GGX_Lagrange without its 1/π: every lit specular pixel is off by a factor of π
+    let program = mutated_library("brdf.wgsl", "return k * k * INV_PI;", "return k * k;").unwrap();
+    let r = render(common::gpu(), &program.source, &roughness_scene(), &|_| {}).unwrap();
+    let c = r.counts();
+    assert!(!r.passed());
+    assert!(c.correctness_failures > c.pixels / 4, "{c:?}");
+    // the GPU still runs the WGSL it was given: conformance holds
+    assert_eq!(c.conformance_failures, 0, "{c:?}");
+}
+
+#[test]
+fn a_scene_file_with_errors_names_its_line_and_column() {
+    let base = std::fs::read_to_string(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/scenes/roughness.toml"
+    ))
+    .unwrap();
+    for (edit, line, what) in [
+        // an unknown key, in the camera table
+        (("fov = 30.0", "fov = 30.0\nzoom = 2"), 8, "zoom"),
+        // a material that is not defined: the sweep's table
+        (
+            (
+                "material = \"red plastic\"\n\n[[light]]",
+                "material = \"blue\"\n\n[[light]]",
+            ),
+            26,
+            "no material \"blue\"",
+        ),
+        // a size that is not a size
+        (
+            ("size = [320, 120]", "size = [320, 0]"),
+            4,
+            "camera size 320 × 0",
+        ),
+        // a light of a kind pbrcheck does not have
+        (("kind = \"point\"", "kind = \"laser\""), 37, "laser"),
+    ] {
+        let text = base.replacen(edit.0, edit.1, 1);
+        assert_ne!(text, base, "{:?} not in the scene", edit.0);
+        let e = Scene::parse(Path::new("bad.toml"), &text)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("bad.toml:{line}:")) && e.contains(what),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn render_writes_the_images_and_exits_by_the_verdicts() {
+    let dir = std::env::temp_dir().join(format!("pbrcheck-render-{}", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
+        .args([
+            "render",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/roughness.toml"),
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    for f in [
+        "index.html",
+        "summary.json",
+        "gpu.png",
+        "reference.png",
+        "gpu.exr",
+        "reference.exr",
+        "distance.png",
+        "verdicts.png",
+        "scene.wgsl",
+    ] {
+        assert!(dir.join(f).exists(), "{f}");
+    }
+    let gpu = images::read(&dir.join("gpu.exr")).unwrap();
+    assert_eq!((gpu.width, gpu.height), (320, 120));
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["pass"], true);
+    std::fs::remove_dir_all(&dir).unwrap();
+    // one pixel again, as JSON: the centre of the middle sphere
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
+        .args([
+            "render",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/roughness.toml"),
+        ])
+        .args(["--pixel", "160,60"])
+        .output()
+        .unwrap();
+    let pixel: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(
+        (pixel["x"].as_u64(), pixel["y"].as_u64()),
+        (Some(160), Some(60))
+    );
+    assert_eq!(pixel["inputs"].as_array().unwrap().len(), 15);
+    assert_eq!(pixel["verdict"]["conformance"], true);
+}
+
+#[test]
+fn the_sun_at_a_terminator_is_unstable_in_a_general_frame_only() {
+    // Two pixels of scenes/roughness.toml where the sun meets a sphere (docs/FINDINGS.md, "What
+    // the scenes found"): n, v and the material as the G-buffer gave them, l the sun's direction
+    // as the scene composes it, 20 000 lx.
+    use harness::check::{interpret, relative_width};
+    use wgsl_cpu::Envelope;
+    let program = common::shipped();
+    let kernel = program.reflect("directional_light").unwrap();
+    let l = harness::scene::file::normalize([-0.5, 0.8, 0.6]);
+    let pixels: [([f32; 3], [f32; 3], f32, f64); 2] = [
+        (
+            [-0.618_214_9, -0.680_661_26, 0.393_078_3],
+            [0.182_034_98, 0.150_433_14, 0.971_716_6],
+            0.4,
+            1.27e-3,
+        ),
+        (
+            [-0.054_894_65, -0.620_389_76, 0.782_370_2],
+            [-0.143_479_76, 0.151_406_33, 0.978_002_9],
+            0.7,
+            9.7e-4,
+        ),
+    ];
+    let width = |n: [f32; 3], v: [f32; 3], l: [f32; 3], r: f32| {
+        let mut args = Vec::new();
+        args.extend(n);
+        args.extend(v);
+        args.extend(l);
+        args.extend([0.8, 0.1, 0.05, 0.0, r, 0.5, 20_000.0]);
+        let e = interpret::<Envelope>(program, &kernel, &args, 1).unwrap();
+        // the red channel, judged as the kernel's stability judges it (its white: E/π)
+        relative_width(e[0], 20_000.0 / std::f64::consts::PI, 0.0)
+    };
+    for (n, v, r, published) in pixels {
+        // as published, to two digits, and over the budget
+        let w = width(n, v, l, r);
+        assert!(
+            (w - published).abs() < 0.005 * published,
+            "{w} vs {published}"
+        );
+        assert!(w > 1.0 / 2048.0);
+        // the same cosine, view and light in the canonical frame the kernels' cases use
+        // (n = z): l's z the pixel's ⟨n·l⟩, v's z its ⟨n·v⟩, l and v in their own planes
+        let dot = |a: [f32; 3], b: [f32; 3]| (0..3).map(|i| a[i] as f64 * b[i] as f64).sum::<f64>();
+        let (nol, nov) = (dot(n, l), dot(n, v));
+        let lc = [(1.0 - nol * nol).sqrt() as f32, 0.0, nol as f32];
+        let vc = [-(1.0 - nov * nov).sqrt() as f32, 0.0, nov as f32];
+        let canonical = width([0.0, 0.0, 1.0], vc, lc, r);
+        assert!(canonical < 1.0 / 2048.0, "{canonical}");
+    }
+}
