@@ -80,7 +80,9 @@ pub fn run(a: BakeArgs) -> Result<u8, Error> {
     for w in &baked.warnings {
         eprintln!("warning: {w}");
     }
-    std::fs::create_dir_all(&a.out).map_err(|e| Error::output(&a.out, e))?;
+    // the images, each as NAME.exr and a NAME.png preview at its exposure, written as one
+    // folder with sh9.json at the end
+    let mut pairs: Vec<(String, Image, f32)> = Vec::new();
     let dfg_image = Image {
         width: dfg.size,
         height: dfg.size,
@@ -90,7 +92,7 @@ pub fn run(a: BakeArgs) -> Result<u8, Error> {
             .flat_map(|j| dfg.texels[j * dfg.size..(j + 1) * dfg.size].to_vec())
             .collect(),
     };
-    write_pair(&a.out, "dfg", &dfg_image, 1.0)?;
+    pairs.push(("dfg".into(), dfg_image, 1.0));
     for (m, level) in baked.ld.levels.iter().enumerate() {
         let w = level.width;
         let mut rgb = vec![[0f32; 3]; 6 * w * w];
@@ -105,31 +107,31 @@ pub fn run(a: BakeArgs) -> Result<u8, Error> {
             height: w,
             rgb,
         };
-        write_pair(
-            &a.out,
-            &format!("prefiltered-{m}"),
-            &image,
-            exposure(&image),
-        )?;
+        let e = exposure(&image);
+        pairs.push((format!("prefiltered-{m}"), image, e));
     }
     let sky = Image {
         width: sky_w,
         height: sky_h,
         rgb: sky,
     };
-    write_pair(&a.out, "skybox", &sky, exposure(&sky))?;
+    let e = exposure(&sky);
+    pairs.push(("skybox".into(), sky, e));
     let sh = serde_json::json!({
         "environment": baked.name,
         "order": ["Y00", "Y1-1", "Y10", "Y11", "Y2-2", "Y2-1", "Y20", "Y21", "Y22"],
         "coefficients": baked.sh,
         "use": "irradiance_sh9(n, c0, ..., c8) in shaders/ibl.wgsl; Lambert radiance = albedo E / pi",
     });
-    harness::report::write_atomic(
-        &a.out,
-        "sh9.json",
-        serde_json::to_string_pretty(&sh).unwrap().as_bytes(),
-    )
-    .map_err(|e| Error::output(a.out.join("sh9.json"), e))?;
+    let sh = serde_json::to_string_pretty(&sh).expect("coefficients are JSON");
+    harness::report::write_folder_with(&a.out, |d| {
+        for (name, image, exposure) in &pairs {
+            write_pair(d, name, image, *exposure)
+                .map_err(|e| std::io::Error::other(e.to_string()))?;
+        }
+        std::fs::write(d.join("sh9.json"), &sh)
+    })
+    .map_err(|e| Error::output(&a.out, e))?;
     let cached = |h: bool| if h { " (from the cache)" } else { "" };
     eprintln!(
         "baked {}: {} prefiltered levels of {} px{}, DFG {}²{} into {}",

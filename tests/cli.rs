@@ -5,7 +5,6 @@ mod common;
 use common::pbrcheck;
 use std::process::Command;
 
-
 fn tmp(name: &str, text: &str) -> String {
     let dir = std::env::temp_dir().join(format!("pbrcheck-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();

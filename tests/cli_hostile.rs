@@ -7,7 +7,6 @@ mod common;
 use common::pbrcheck;
 use std::process::{Command, Stdio};
 
-
 fn tmp(name: &str, text: &[u8]) -> String {
     let dir = std::env::temp_dir().join(format!("pbrcheck-hostile-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -111,6 +110,22 @@ fn a_report_that_cannot_be_written_is_refused_before_the_work() {
     assert_eq!(out.status.code(), Some(2), "{err}");
     assert!(err.contains("not-a-folder"), "{err}");
     assert_eq!(std::fs::read(&file).unwrap(), b"x");
+    // a folder of the user's own files (`--report .` in a project) is never replaced
+    let project = std::path::Path::new(&file).with_file_name("a-project");
+    std::fs::create_dir_all(&project).unwrap();
+    std::fs::write(project.join("Cargo.toml"), b"[package]").unwrap();
+    let (code, _, err) = pbrcheck(&[
+        "check",
+        "--kernel",
+        "D_GGX",
+        "--cases",
+        "10",
+        "--report",
+        &project.to_string_lossy(),
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("Cargo.toml"), "{err}");
+    assert_eq!(std::fs::read_dir(&project).unwrap().count(), 1);
 }
 
 #[test]

@@ -919,16 +919,16 @@ fn cached_bakes_are_not_recomputed() {
     };
     let values = vec![1.5f32, -0.0, f32::MIN_POSITIVE, 3.25e7];
     let mut calls = 0;
-    let (first, hit) = cached("test", &key("a"), || {
+    let (first, hit) = cached("test", &key("a"), 4, || {
         calls += 1;
         Ok(values.clone())
     })
     .unwrap();
     assert!(!hit);
     assert_eq!(calls, 1);
-    let (second, hit) = cached("test", &key("a"), || {
+    let (second, hit) = cached("test", &key("a"), 4, || {
         calls += 1;
-        Ok(vec![9.0])
+        Ok(vec![9.0; 4])
     })
     .unwrap();
     assert!(hit, "the second call missed the cache");
@@ -936,7 +936,7 @@ fn cached_bakes_are_not_recomputed() {
     let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(&first), bits(&values));
     assert_eq!(bits(&second), bits(&values));
-    let (other, hit) = cached("test", &key("b"), || {
+    let (other, hit) = cached("test", &key("b"), 1, || {
         calls += 1;
         Ok(vec![2.0])
     })

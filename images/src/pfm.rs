@@ -51,6 +51,13 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Image, Fault> {
             bytes.len()
         ))
     })?;
+    // more bytes than the header's size needs: most often a header that is not the data's
+    if bytes.len() > pos + needed {
+        return Err(Fault::Invalid(format!(
+            "{width} x {height} PFM needs {needed} data bytes after byte {pos}, file has {} more",
+            bytes.len() - pos - needed
+        )));
+    }
     let value = |b: &[u8]| {
         let b = [b[0], b[1], b[2], b[3]];
         if scale < 0.0 {

@@ -184,6 +184,20 @@ fn pfm_with_too_little_data() {
 }
 
 #[test]
+fn pfm_with_more_data_than_its_header_says() {
+    let mut bytes = b"PF\n1 1\n-1.0\n".to_vec();
+    bytes.extend([0u8; 12 + 5]);
+    let message = error_of("long.pfm", &bytes);
+    assert!(
+        message.contains("1 x 1 PFM needs 12 data bytes after byte 12, file has 5 more"),
+        "{message}"
+    );
+    // exactly its data reads
+    bytes.truncate(12 + 12);
+    assert!(read_bytes("exact.pfm", &bytes).is_ok());
+}
+
+#[test]
 fn hdr_with_a_bad_resolution_line() {
     let message = error_of(
         "bad.hdr",

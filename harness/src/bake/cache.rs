@@ -44,28 +44,71 @@ impl Hash {
     }
 }
 
-/// The f32s stored under `key`, or `compute`'s, stored there for next time (written to a
-/// temporary name and renamed, so that an interrupted bake leaves nothing half-written). The
-/// flag says whether the cache had it.
+/// The `len` f32s stored under `key`, or `compute`'s, stored there for next time (written to a
+/// temporary name and renamed, so that an interrupted bake leaves nothing half-written). A file
+/// of another length (truncated, or damaged) is computed again. The flag says whether the cache
+/// had it.
 pub fn cached(
     kind: &str,
     key: &Hash,
+    len: usize,
     compute: impl FnOnce() -> Result<Vec<f32>, Error>,
 ) -> Result<(Vec<f32>, bool), Error> {
-    let dir = cache_dir();
+    cached_in(&cache_dir(), kind, key, len, compute)
+}
+
+fn cached_in(
+    dir: &std::path::Path,
+    kind: &str,
+    key: &Hash,
+    len: usize,
+    compute: impl FnOnce() -> Result<Vec<f32>, Error>,
+) -> Result<(Vec<f32>, bool), Error> {
     let path = dir.join(format!("{kind}-{}.f32", key.hex()));
     if let Ok(bytes) = std::fs::read(&path) {
-        if bytes.len() % 4 == 0 {
+        if bytes.len() == 4 * len {
             return Ok((bytemuck::pod_collect_to_vec(&bytes), true));
         }
     }
     let values = compute()?;
+    if values.len() != len {
+        return Err(Error::Internal(format!(
+            "the {kind} bake gave {} values for {len}",
+            values.len()
+        )));
+    }
     // A cache that cannot be written only costs the next run its time.
-    if std::fs::create_dir_all(&dir).is_ok() {
+    if std::fs::create_dir_all(dir).is_ok() {
         let tmp = path.with_extension(format!("tmp{}", std::process::id()));
         if std::fs::write(&tmp, bytemuck::cast_slice::<f32, u8>(&values)).is_ok() {
             let _ = std::fs::rename(&tmp, &path);
         }
     }
     Ok((values, false))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_truncated_cache_file_is_computed_again() {
+        let dir = std::env::temp_dir().join(format!("pbrcheck-cache-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let key = Hash::new("test");
+        let value = || Ok(vec![1.0f32, 2.0, 3.0]);
+        assert_eq!(
+            cached_in(&dir, "t", &key, 3, value).unwrap(),
+            (vec![1.0, 2.0, 3.0], false)
+        );
+        assert!(cached_in(&dir, "t", &key, 3, value).unwrap().1);
+        // cut to two values: the file is not the bake's, and it is baked again
+        let path = dir.join(format!("t-{}.f32", key.hex()));
+        std::fs::write(&path, bytemuck::cast_slice::<f32, u8>(&[1.0, 2.0])).unwrap();
+        assert_eq!(
+            cached_in(&dir, "t", &key, 3, value).unwrap(),
+            (vec![1.0, 2.0, 3.0], false)
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }

@@ -137,7 +137,7 @@ pub fn bake_dfg(
         .bytes(&(size as u64).to_le_bytes())
         .bytes(format!("{axis:?}").as_bytes())
         .bytes(&samples.to_le_bytes());
-    let (flat, hit) = cached("dfg", &key, || {
+    let (flat, hit) = cached("dfg", &key, size * size * 3, || {
         let t = DfgTable::bake_gpu(gpu, program, size, axis, samples)?;
         Ok(t.texels.iter().flatten().copied().collect())
     })?;

@@ -36,7 +36,7 @@ pub fn bake_environment(
         .bytes(&(levels as u64).to_le_bytes())
         .bytes(&samples.to_le_bytes())
         .cube(&env.cube);
-    let (flat, hit) = cached("ld", &key, || {
+    let (flat, hit) = cached("ld", &key, flat_len(face_width, levels), || {
         let ld = prefilter_gpu(gpu, program, &env.cube, levels, samples)?;
         Ok(flatten(&ld))
     })?;
@@ -60,6 +60,11 @@ pub fn flatten(c: &Cubemap) -> Vec<f32> {
         .iter()
         .flat_map(|l| l.faces.iter().flatten().flatten().copied())
         .collect()
+}
+
+/// How many f32s `flatten` makes of a cube of this level-0 width and these levels.
+pub fn flat_len(width: usize, levels: usize) -> usize {
+    (0..levels).map(|m| 18 * (width >> m).max(1).pow(2)).sum()
 }
 
 /// The cubemap `flatten` made, given its level-0 width and its levels.

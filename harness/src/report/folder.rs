@@ -7,12 +7,43 @@
 
 use std::path::{Path, PathBuf};
 
-/// Refuse, before any work, a report folder that cannot be written: its parent must be a folder
-/// pbrcheck can create files in, and the folder itself, if it exists, a folder.
-pub fn check_writable(dir: &Path) -> std::io::Result<()> {
-    if dir.exists() && !dir.is_dir() {
+/// Whether pbrcheck writes files of this name into its folders: a folder that holds anything
+/// else is not replaced (`--report .` must not take the user's files with it).
+fn ours(name: &str) -> bool {
+    matches!(
+        name,
+        "index.html" | "summary.json" | "junit.xml" | "sh9.json" | "scene.wgsl"
+    ) || (name.starts_with("worst-") && name.ends_with(".csv"))
+        || [".png", ".exr", ".html", ".json"]
+            .iter()
+            .any(|e| name.ends_with(e))
+}
+
+/// `dir` may be replaced: it does not exist, or it is a folder of pbrcheck's files only.
+fn replaceable(dir: &Path) -> std::io::Result<()> {
+    if !dir.exists() {
+        return Ok(());
+    }
+    if !dir.is_dir() {
         return Err(std::io::Error::other("exists and is not a folder"));
     }
+    for entry in std::fs::read_dir(dir)? {
+        let name = entry?.file_name().to_string_lossy().into_owned();
+        if !ours(&name) {
+            return Err(std::io::Error::other(format!(
+                "holds {name:?}, which pbrcheck does not write: give a new or empty folder \
+                 (pbrcheck replaces its output folder whole)"
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// Refuse, before any work, a report folder that cannot be written: its parent must be a folder
+/// pbrcheck can create files in, and the folder itself, if it exists, a folder of pbrcheck's
+/// files only.
+pub fn check_writable(dir: &Path) -> std::io::Result<()> {
+    replaceable(dir)?;
     let probe = sibling(dir, "probe")?;
     std::fs::create_dir(&probe)?;
     std::fs::remove_dir(&probe)
@@ -33,6 +64,7 @@ pub fn write_folder_with(
     dir: &Path,
     fill: impl FnOnce(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
+    replaceable(dir)?;
     let fresh = sibling(dir, "partial")?;
     let result = (|| {
         std::fs::create_dir(&fresh)?;
@@ -108,6 +140,13 @@ mod tests {
         assert!(check_writable(&file).is_err());
         assert!(check_writable(&root.join("new")).is_ok());
         assert_eq!(listing(&root), ["a-file", "report"]);
+        // a folder with files pbrcheck does not write is never replaced: `--report .`
+        let project = root.join("project");
+        std::fs::create_dir(&project).unwrap();
+        std::fs::write(project.join("Cargo.toml"), b"[package]").unwrap();
+        assert!(check_writable(&project).is_err());
+        assert!(write_folder(&project, &files(&["index.html"])).is_err());
+        assert_eq!(listing(&project), ["Cargo.toml"]);
         std::fs::remove_dir_all(&root).unwrap();
     }
 }
