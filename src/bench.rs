@@ -262,7 +262,7 @@ fn lights(
     let gpu = open_gpu(ga)?;
     let program = Program::compile(Source::shipped())?;
     let cost = with_spinner("measuring ", |progress| {
-        harness::study::lights::lights_cost(&gpu, &program, cases, samples, heat, progress)
+        harness::study::lights_cost::lights_cost(&gpu, &program, cases, samples, heat, progress)
     })?;
     let table = if out == Output::Markdown {
         cost.markdown()

@@ -10,7 +10,7 @@
 mod common;
 
 use harness::study::ibl::{ibl_cost, IblSettings};
-use harness::study::lights::{error_cells, lights_errors};
+use harness::study::lights_cost::{error_cells, lights_errors};
 
 /// The text between `<!-- name -->` and `<!-- end name -->` in docs/FINDINGS.md.
 fn published(name: &str) -> String {

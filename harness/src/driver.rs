@@ -11,7 +11,8 @@ use crate::kernel::{find, registry, Kernel};
 use crate::report::{self, Extras};
 use crate::shader::Program;
 use crate::study::ibl::{ibl_cost, IblCost, IblSettings};
-use crate::study::lights::{lights_cost, LightsCost, METHODS};
+use crate::study::lights::METHODS;
+use crate::study::lights_cost::{lights_cost, LightsCost};
 use crate::Error;
 use std::path::Path;
 

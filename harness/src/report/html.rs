@@ -6,7 +6,7 @@ use crate::bake::BakeCheck;
 use crate::check::KernelStats;
 use crate::gpu::AdapterReport;
 use crate::study::ibl::IblCost;
-use crate::study::lights::LightsCost;
+use crate::study::lights_cost::LightsCost;
 
 /// What a check report shows beside the kernels: the bakes checked GPU against CPU, and what the
 /// approximations' accuracy costs.

@@ -4,4 +4,5 @@
 
 pub mod ibl;
 pub mod lights;
+pub mod lights_cost;
 pub mod peer;
