@@ -107,11 +107,14 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
         }
         let mut row = Vec::with_capacity(columns.len());
         for &k in &order {
-            let at = format!("{p}:{}:{}", i + 1, column_of(line, k));
+            // the cell's place, formatted only for an error
+            let at = || format!("{p}:{}:{}", i + 1, column_of(line, k));
             let v: f32 = cells[k].parse().map_err(|_| {
                 Error::input(format!(
-                    "{at}: column {}: {:?} is not a number",
-                    names[k], cells[k]
+                    "{}: column {}: {:?} is not a number",
+                    at(),
+                    names[k],
+                    cells[k]
                 ))
             })?;
             // Rust reads a decimal past f32's range as ±inf and one below it as 0: an input
@@ -119,8 +122,10 @@ pub fn read_inputs(path: &PathBuf, columns: &[String]) -> Result<Vec<Vec<f32>>, 
             let exact: f64 = cells[k].parse().unwrap_or(f64::NAN);
             if v.is_infinite() && exact.is_finite() || v == 0.0 && exact != 0.0 && !exact.is_nan() {
                 return Err(Error::input(format!(
-                    "{at}: column {}: {} is outside f32's range",
-                    names[k], cells[k]
+                    "{}: column {}: {} is outside f32's range",
+                    at(),
+                    names[k],
+                    cells[k]
                 )));
             }
             row.push(v);

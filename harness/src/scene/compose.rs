@@ -41,6 +41,17 @@ pub enum LightTerm {
     },
 }
 
+impl LightTerm {
+    /// The library kernel that computes this light's term.
+    pub fn kernel(&self) -> &'static str {
+        match self {
+            LightTerm::Point { .. } => "point_light",
+            LightTerm::Spot { .. } => "spot_light",
+            LightTerm::Directional { .. } => "directional_light",
+        }
+    }
+}
+
 /// The scene's lights in the kernels' parameters: spot cones by Frostbite's scale and offset
 /// (Lagarde & de Rousiers 2014, listing 4), attenuation radii as 1/r².
 pub fn light_terms(scene: &Scene) -> Vec<LightTerm> {

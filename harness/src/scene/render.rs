@@ -103,14 +103,7 @@ impl SceneRender {
 
 /// The names of the kernels the lights call, once each.
 fn effects(terms: &[LightTerm]) -> Vec<&'static str> {
-    let mut e: Vec<&'static str> = terms
-        .iter()
-        .map(|t| match t {
-            LightTerm::Point { .. } => "point_light",
-            LightTerm::Spot { .. } => "spot_light",
-            LightTerm::Directional { .. } => "directional_light",
-        })
-        .collect();
+    let mut e: Vec<&'static str> = terms.iter().map(LightTerm::kernel).collect();
     e.sort();
     e.dedup();
     e
