@@ -2,6 +2,7 @@
 
 use crate::{load_program, open_gpu, GpuArgs, ShaderArgs, EXIT_FAIL};
 use harness::report;
+use harness::scene::{file::MAX_PIXELS, Scene};
 use harness::{Check, Error, Progress};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -31,6 +32,17 @@ pub struct CheckArgs {
     /// Leave out the bakes' GPU-against-CPU check (run when no --kernel is named).
     #[arg(long)]
     pub no_bakes: bool,
+    /// Render and check this scene too (repeatable; a folder means every .toml in it): the
+    /// GPU's image, the CPU reference's with every pixel's verdicts and the Monte Carlo truth,
+    /// under scenes/ in the report. A pixel failing conformance or correctness fails the check.
+    #[arg(long = "scene", value_name = "SCENE.toml|DIR")]
+    pub scenes: Vec<PathBuf>,
+    /// The scenes at W × H pixels instead of their cameras' sizes (at most 4 Mpx).
+    #[arg(long, num_args = 2, value_names = ["W", "H"], value_parser = crate::count(1, 1 << 16))]
+    pub size: Option<Vec<usize>>,
+    /// The truth's Monte Carlo iterations per area light and pixel of a scene (1 to 65536).
+    #[arg(long, default_value_t = 256, value_parser = crate::count(1, 1 << 16))]
+    pub samples: usize,
     #[command(flatten)]
     pub shader: ShaderArgs,
     #[command(flatten)]
@@ -42,6 +54,7 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
     if let Some(dir) = &a.report {
         report::check_writable(dir).map_err(|e| Error::output(dir, e))?;
     }
+    let scenes = load_scenes(&a.scenes, a.size.as_deref())?;
     let program = load_program(&a.shader)?;
     let with_report = a.report.is_some();
     let check = Check::new(&program)?
@@ -53,6 +66,7 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
             with_report && !a.no_lights_cost,
             with_report && !a.no_ibl_cost,
         )
+        .scenes(scenes, a.samples)
         .command(std::env::args().collect::<Vec<_>>().join(" "));
     let gpu = open_gpu(&a.gpu)?;
     let adapter = gpu.report();
@@ -103,6 +117,23 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
             }
             spinner.set_message(format!("what accuracy costs: {what}"));
         }
+        Progress::Scene(what) => {
+            if spinner.is_hidden() {
+                spinner.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+                spinner.enable_steady_tick(std::time::Duration::from_millis(200));
+            }
+            spinner.set_message(format!("scene {what}"));
+        }
+        Progress::SceneDone(e) => {
+            spinner.suspend(|| {
+                eprintln!(
+                    "scene {}: {}  {}",
+                    e.name,
+                    e.line,
+                    if e.passed { "PASS" } else { "FAIL" }
+                )
+            });
+        }
     });
     spinner.finish_and_clear();
     let report = result?;
@@ -112,4 +143,44 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
         eprintln!("report: {}", dir.join("index.html").display());
     }
     Ok(if report.passed() { 0 } else { EXIT_FAIL })
+}
+
+/// The scenes named: each file, and every .toml of each folder in name order, loaded and checked
+/// before any work; `size` overrides their cameras'.
+pub fn load_scenes(paths: &[PathBuf], size: Option<&[usize]>) -> Result<Vec<Scene>, Error> {
+    let mut files = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut in_dir: Vec<PathBuf> = std::fs::read_dir(p)
+                .map_err(|e| Error::input(format!("{}: cannot read: {e}", p.display())))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|x| x == "toml"))
+                .collect();
+            in_dir.sort();
+            if in_dir.is_empty() {
+                return Err(Error::input(format!(
+                    "{}: no .toml scene in it",
+                    p.display()
+                )));
+            }
+            files.extend(in_dir);
+        } else {
+            files.push(p.clone());
+        }
+    }
+    files
+        .iter()
+        .map(|f| {
+            let mut scene = Scene::load(f)?;
+            if let Some(&[w, h]) = size {
+                if (w * h) as u64 > MAX_PIXELS {
+                    return Err(Error::input(format!(
+                        "--size {w} {h}: at most {MAX_PIXELS} pixels"
+                    )));
+                }
+                scene.camera.size = [w as u32, h as u32];
+            }
+            Ok(scene)
+        })
+        .collect()
 }

@@ -194,15 +194,7 @@ fn fit_ltc(size: usize, r_min: f64, samples: usize, out: &std::path::Path) -> Re
             ));
         }
     }
-    let dir = out
-        .parent()
-        .filter(|p| !p.as_os_str().is_empty())
-        .unwrap_or(std::path::Path::new("."));
-    let name = out
-        .file_name()
-        .and_then(|n| n.to_str())
-        .unwrap_or("ltc.csv");
-    harness::report::write_atomic(dir, name, csv.as_bytes()).map_err(|e| Error::output(out, e))?;
+    harness::report::write_file(out, csv.as_bytes()).map_err(|e| Error::output(out, e))?;
     let mut e = t.fit_error.clone();
     e.sort_by(|a, b| a.total_cmp(b));
     eprintln!(

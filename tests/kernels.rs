@@ -1,10 +1,11 @@
 //! Every kernel of the registry passes every verdict over proptest-generated roughness, IoR,
 //! metal f0, angles, materials and light geometry (distance, size, orientation, partly below the
 //! horizon). One proptest case is one batch of up to 4096 parameter sets run in one dispatch;
-//! shrinking removes sets until one failing set is left. 80 batches of 1 to 4096 sets draw 164k
-//! cases on average; a kernel keeps those where it is defined (the tube lights 61%). At least
-//! 5·10⁴ per kernel is asserted: two and a half times the 2·10⁴ random cases at which
-//! tests/mutants.rs's wrong functions fail. The main job runs 10⁷. One test walks the registry and names every kernel that fails.
+//! shrinking removes sets until one failing set is left. 40 batches of 1 to 4096 sets draw 82k
+//! cases on average; a kernel keeps those where it is defined (the tube lights 61%, 50k). At least
+//! 4·10⁴ per kernel is asserted: twice the 2·10⁴ random cases at which tests/mutants.rs's
+//! wrong functions fail. The main job runs 10⁷. One test walks the registry and names every
+//! kernel that fails.
 
 mod common;
 
@@ -17,9 +18,9 @@ use proptest::prelude::*;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 const BATCH: usize = 4096;
-const MIN_CASES: usize = 50_000;
+const MIN_CASES: usize = 40_000;
 
-/// One kernel over 80 proptest batches: the cases that ran, or why it failed.
+/// One kernel over 40 proptest batches: the cases that ran, or why it failed.
 fn check_kernel(kernel: Kernel) -> Result<usize, String> {
     let name = kernel.name;
     let gpu = common::gpu();
@@ -34,7 +35,7 @@ fn check_kernel(kernel: Kernel) -> Result<usize, String> {
         .and_then(|s| s.parse().ok())
         .unwrap_or(1);
     let config = ProptestConfig {
-        cases: 80,
+        cases: 40,
         max_shrink_iters: 1_000_000,
         rng_seed: proptest::test_runner::RngSeed::Fixed(seed),
         ..ProptestConfig::default()

@@ -8,7 +8,8 @@ use crate::check::{approximation_cost, prepare, run_batch, KernelStats, Prepared
 use crate::environment;
 use crate::gpu::{AdapterReport, Gpu};
 use crate::kernel::{find, registry, Kernel};
-use crate::report::{self, Extras};
+use crate::report::{self, Extras, SceneEntry};
+use crate::scene::{self, Scene, SceneRender};
 use crate::shader::Program;
 use crate::study::ibl::{ibl_cost, IblCost, IblSettings};
 use crate::study::lights::METHODS;
@@ -34,6 +35,10 @@ pub enum Progress<'a> {
     Bake(&'a BakeCheck),
     /// A study is under way: what it is doing now.
     Study(&'a str),
+    /// A scene is being rendered: which, and what is being done.
+    Scene(&'a str),
+    /// A scene is done.
+    SceneDone(&'a SceneEntry),
 }
 
 /// A check to run: which kernels of which program, on how many cases from which seed, with
@@ -48,6 +53,8 @@ pub struct Check<'p> {
     bakes: bool,
     lights_cost: bool,
     ibl_cost: bool,
+    scenes: Vec<Scene>,
+    truth_samples: usize,
     command: String,
 }
 
@@ -121,6 +128,8 @@ impl<'p> Check<'p> {
             bakes: true,
             lights_cost: false,
             ibl_cost: false,
+            scenes: vec![],
+            truth_samples: 256,
             command: String::new(),
         })
     }
@@ -166,6 +175,13 @@ impl<'p> Check<'p> {
     pub fn studies(mut self, lights: bool, ibl: bool) -> Self {
         self.lights_cost = lights;
         self.ibl_cost = ibl;
+        self
+    }
+    /// These scenes too, each rendered three ways with `truth_samples` iterations of the truth
+    /// per area light and pixel.
+    pub fn scenes(mut self, scenes: Vec<Scene>, truth_samples: usize) -> Self {
+        self.scenes = scenes;
+        self.truth_samples = truth_samples;
         self
     }
     /// The command line the report names.
@@ -226,11 +242,24 @@ impl<'p> Check<'p> {
         let bakes = self.run_bakes(gpu, progress)?;
         let lights = self.run_lights_cost(gpu, progress)?;
         let ibl = self.run_ibl_cost(gpu, progress)?;
+        let mut scenes = Vec::new();
+        for sc in &self.scenes {
+            let name = sc.path.display().to_string();
+            let r = {
+                let tell = std::cell::RefCell::new(&mut *progress);
+                scene::render(gpu, &self.program.source, sc, self.truth_samples, &|what| {
+                    (tell.borrow_mut())(Progress::Scene(&format!("{name}: {what}")))
+                })?
+            };
+            progress(Progress::SceneDone(&entry(sc, &r, "", &self.command, "")));
+            scenes.push((sc.clone(), r));
+        }
         Ok(Report {
             kernels,
             bakes,
             lights,
             ibl,
+            scenes,
             adapter: gpu.report(),
             command: self.command.clone(),
             seed: self.seed,
@@ -319,6 +348,8 @@ pub struct Report {
     pub bakes: Vec<BakeCheck>,
     pub lights: Option<LightsCost>,
     pub ibl: Option<IblCost>,
+    /// Each scene checked, with its render.
+    pub scenes: Vec<(Scene, SceneRender)>,
     pub adapter: AdapterReport,
     pub command: String,
     pub seed: u64,
@@ -328,9 +359,40 @@ pub struct Report {
 }
 
 impl Report {
-    /// Whether every kernel passed every verdict and every bake stayed within its bound.
+    /// Whether every kernel passed every verdict, every bake stayed within its bound, and every
+    /// scene's pixels passed conformance and correctness.
     pub fn passed(&self) -> bool {
-        self.kernels.iter().all(|s| s.pass()) && self.bakes.iter().all(|b| b.pass())
+        self.kernels.iter().all(|s| s.pass())
+            && self.bakes.iter().all(|b| b.pass())
+            && self.scenes.iter().all(|(_, r)| r.passed())
+    }
+    /// The scenes' folder names in the report: each file's stem, numbered where two agree.
+    fn scene_folders(&self) -> Vec<String> {
+        let mut names: Vec<String> = Vec::new();
+        for (sc, _) in &self.scenes {
+            let stem = sc
+                .path
+                .file_stem()
+                .map_or("scene".into(), |s| s.to_string_lossy().into_owned());
+            let stem: String = stem
+                .chars()
+                .map(|c| {
+                    if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                        c
+                    } else {
+                        '_'
+                    }
+                })
+                .collect();
+            let mut name = stem.clone();
+            let mut k = 2;
+            while names.contains(&name) {
+                name = format!("{stem}-{k}");
+                k += 1;
+            }
+            names.push(name);
+        }
+        names
     }
     /// The statistics of one kernel.
     pub fn kernel(&self, name: &str) -> Option<&KernelStats> {
@@ -350,11 +412,25 @@ impl Report {
     }
     /// index.html, summary.json, junit.xml and the worst cases' CSVs, into `dir`.
     pub fn write(&self, dir: &Path) -> Result<(), Error> {
+        let folders = self.scene_folders();
+        let entries: Vec<SceneEntry> = self
+            .scenes
+            .iter()
+            .zip(&folders)
+            .map(|((sc, r), f)| entry(sc, r, f, &self.command, &self.shader_flags))
+            .collect();
         let extras = Extras {
             shader_flags: &self.shader_flags,
             bakes: &self.bakes,
             lights: self.lights.as_ref(),
             ibl: self.ibl.as_ref(),
+            scenes: &entries,
+        };
+        let scene_folders = |d: &Path| {
+            for ((sc, r), f) in self.scenes.iter().zip(&folders) {
+                scene::output::fill(&d.join(f), sc, r, &self.command, &self.shader_flags)?;
+            }
+            Ok(())
         };
         report::write_check_report(
             dir,
@@ -363,7 +439,52 @@ impl Report {
             &self.command,
             self.seed,
             &extras,
+            &scene_folders,
         )
         .map_err(|e| Error::output(dir, e))
+    }
+}
+
+/// What the check's report says of one scene (its folder `folder` under scenes/).
+fn entry(sc: &Scene, r: &SceneRender, folder: &str, command: &str, flags: &str) -> SceneEntry {
+    let c = r.counts();
+    let t = scene::output::truth_summary(r);
+    let line = format!(
+        "{} × {}; effects {}; {} pixels: conformance {} failing, correctness {}, stability {} \
+         of {} judged; against the truth ({} samples), mean relative error {:.2e} where it is \
+         beyond the truth's noise ({} pixels)",
+        r.width,
+        r.height,
+        r.effects.join(", "),
+        c.pixels,
+        c.conformance_failures,
+        c.correctness_failures,
+        c.stability_failures,
+        c.in_domain,
+        t.samples,
+        t.mean_relative_error,
+        t.significant
+    );
+    let failure = (!r.passed()).then(|| {
+        r.failing()
+            .iter()
+            .find(|p| !(p.verdict.conformance && p.verdict.correctness))
+            .map_or(String::new(), |p| {
+                format!(
+                    "pixel ({}, {}): {}\n{}",
+                    p.x,
+                    p.y,
+                    report::failed_verdicts(&p.verdict),
+                    scene::output::reproduce(sc, p.x, p.y, flags)
+                )
+            })
+    });
+    SceneEntry {
+        name: sc.path.display().to_string(),
+        folder: folder.to_string(),
+        passed: r.passed(),
+        line,
+        failure,
+        summary: scene::output::summary(sc, r, command, flags),
     }
 }

@@ -12,9 +12,15 @@ use std::path::{Path, PathBuf};
 fn ours(name: &str) -> bool {
     matches!(
         name,
-        "index.html" | "summary.json" | "junit.xml" | "sh9.json" | "scene.wgsl"
+        "index.html"
+            | "summary.json"
+            | "junit.xml"
+            | "sh9.json"
+            | "scene.wgsl"
+            | "compute.wgsl"
+            | "scenes"
     ) || (name.starts_with("worst-") && name.ends_with(".csv"))
-        || [".png", ".exr", ".html", ".json"]
+        || [".png", ".exr", ".html", ".json", ".js"]
             .iter()
             .any(|e| name.ends_with(e))
 }

@@ -17,6 +17,21 @@ pub struct Extras<'a> {
     pub bakes: &'a [BakeCheck],
     pub lights: Option<&'a LightsCost>,
     pub ibl: Option<&'a IblCost>,
+    pub scenes: &'a [SceneEntry],
+}
+
+/// A scene rendered by the check: what the report's summary, junit.xml and index.html say of
+/// it. Its own folder (scene::output) is scenes/`folder`/ in the report.
+pub struct SceneEntry {
+    pub name: String,
+    pub folder: String,
+    pub passed: bool,
+    /// One line: size, effects, the verdicts' counts.
+    pub line: String,
+    /// Why it failed and the command that reproduces its worst pixel.
+    pub failure: Option<String>,
+    /// The scene's summary.json.
+    pub summary: serde_json::Value,
 }
 
 const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:2em;max-width:1200px}\
@@ -40,7 +55,9 @@ pub fn check_page(
     command: &str,
     extras: &Extras,
 ) -> String {
-    let pass = all.iter().all(|s| s.pass()) && extras.bakes.iter().all(|b| b.pass());
+    let pass = all.iter().all(|s| s.pass())
+        && extras.bakes.iter().all(|b| b.pass())
+        && extras.scenes.iter().all(|s| s.passed);
     let mut h = format!(
         "<!doctype html><html><head><meta charset=utf-8><title>pbrcheck report</title><style>{STYLE}</style></head><body>\
 <h1>pbrcheck: {}</h1>\
@@ -85,6 +102,28 @@ apart, never as passes).</p>",
         ));
     }
     h.push_str("</table>");
+    if !extras.scenes.is_empty() {
+        h.push_str(
+            "<h2>Scenes</h2><p>Each scene rendered on the GPU, by the CPU reference (every \
+pixel judged like a kernel's case) and by the Monte Carlo truth; each links to its own page.</p>",
+        );
+        for sc in extras.scenes {
+            h.push_str(&format!(
+                "<h3><a href=\"scenes/{f}/index.html\">{n}</a>: {v}</h3><p>{line}</p><p>\
+<a href=\"scenes/{f}/index.html\"><img src=\"scenes/{f}/gpu.png\" alt=\"GPU\" height=128> \
+<img src=\"scenes/{f}/truth.png\" alt=\"truth\" height=128> \
+<img src=\"scenes/{f}/verdicts.png\" alt=\"verdicts\" height=128></a></p>",
+                f = escape(&sc.folder),
+                n = escape(&sc.name),
+                v = if sc.passed {
+                    "<span class=pass>PASS</span>"
+                } else {
+                    "<span class=fail>FAIL</span>"
+                },
+                line = escape(&sc.line),
+            ));
+        }
+    }
     let approx: Vec<&KernelStats> = all.iter().filter(|s| s.approximation.is_some()).collect();
     if !approx.is_empty() {
         h.push_str("<h2>What approximations cost</h2><table><tr><th class=l>approximation</th><th class=l>of</th><th>rel. error max</th><th>p95</th><th>median</th></tr>");

@@ -1,15 +1,17 @@
-//! junit.xml for CI: one test case per kernel and one per bake check.
+//! junit.xml for CI: one test case per kernel, per bake check and per scene.
 
+use super::html::SceneEntry;
 use super::text::{escape, failed_verdicts};
 use crate::bake::BakeCheck;
 use crate::check::KernelStats;
 
-pub fn junit(all: &[KernelStats], bakes: &[BakeCheck]) -> String {
-    let failures =
-        all.iter().filter(|s| !s.pass()).count() + bakes.iter().filter(|b| !b.pass()).count();
+pub fn junit(all: &[KernelStats], bakes: &[BakeCheck], scenes: &[SceneEntry]) -> String {
+    let failures = all.iter().filter(|s| !s.pass()).count()
+        + bakes.iter().filter(|b| !b.pass()).count()
+        + scenes.iter().filter(|s| !s.passed).count();
     let mut x = format!(
         "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<testsuites>\n<testsuite name=\"pbrcheck\" tests=\"{}\" failures=\"{}\">\n",
-        all.len() + bakes.len(),
+        all.len() + bakes.len() + scenes.len(),
         failures
     );
     for s in all {
@@ -50,6 +52,20 @@ pub fn junit(all: &[KernelStats], bakes: &[BakeCheck]) -> String {
         }
         x.push_str("</testcase>\n");
     }
+    for sc in scenes {
+        x.push_str(&format!(
+            "  <testcase classname=\"pbrcheck.scene\" name=\"{}\">",
+            escape(&sc.name)
+        ));
+        if let Some(why) = &sc.failure {
+            x.push_str(&format!(
+                "<failure message=\"{}\">{}</failure>",
+                escape(&sc.line),
+                escape(why)
+            ));
+        }
+        x.push_str("</testcase>\n");
+    }
     x.push_str("</testsuite>\n</testsuites>\n");
     x
 }
@@ -69,7 +85,7 @@ mod tests {
             worst_ratio: if outside > 0 { 3.5 } else { 0.5 },
             worst: ("texel (0, 0)".into(), 1.0, 1.1, 0.02),
         };
-        let x = junit(&[], &[bake(0), bake(2)]);
+        let x = junit(&[], &[bake(0), bake(2)], &[]);
         assert!(x.contains("tests=\"2\" failures=\"1\""), "{x}");
         assert_eq!(x.matches("<failure").count(), 1);
         assert!(x.contains("2 of 96 values outside the bound"), "{x}");

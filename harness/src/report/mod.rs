@@ -11,7 +11,7 @@ use crate::gpu::AdapterReport;
 use std::path::Path;
 
 pub use folder::{check_writable, write_folder, write_folder_with};
-pub use html::{ibl_page, lights_page, Extras};
+pub use html::{ibl_page, lights_page, Extras, SceneEntry};
 pub use text::{escape, failed_verdicts, table, table_row};
 
 /// Write `contents` to `dir/name` through a temporary file and a rename, so an interrupted run
@@ -23,6 +23,19 @@ pub fn write_atomic(dir: &Path, name: &str, contents: &[u8]) -> std::io::Result<
     std::fs::rename(&tmp, dir.join(name))
 }
 
+/// Write the file `path` whole (`write_atomic` in its folder).
+pub fn write_file(path: &Path, contents: &[u8]) -> std::io::Result<()> {
+    let dir = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let name = path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| std::io::Error::other("not a file name"))?;
+    write_atomic(dir, name, contents)
+}
+
 /// index.html, summary.json, junit.xml and one CSV per kernel with its worst case (the input of
 /// the `pbrcheck eval` command that reproduces it), written as one folder (`write_folder`).
 pub fn write_check_report(
@@ -32,6 +45,7 @@ pub fn write_check_report(
     command: &str,
     seed: u64,
     extras: &Extras,
+    scene_folders: &dyn Fn(&Path) -> std::io::Result<()>,
 ) -> std::io::Result<()> {
     let kernels = crate::kernel::registry();
     let mut files = Vec::new();
@@ -54,19 +68,27 @@ pub fn write_check_report(
         "command": command,
         "seed": seed,
         "adapter": adapter,
-        "pass": all.iter().all(|s| s.pass()) && extras.bakes.iter().all(|b| b.pass()),
+        "pass": all.iter().all(|s| s.pass())
+            && extras.bakes.iter().all(|b| b.pass())
+            && extras.scenes.iter().all(|s| s.passed),
         "kernels": all,
         "bakes": extras.bakes,
         "lights": extras.lights,
         "ibl": extras.ibl,
+        "scenes": extras.scenes.iter().map(|s| &s.summary).collect::<Vec<_>>(),
     });
     let summary = serde_json::to_string_pretty(&summary).map_err(std::io::Error::other)?;
     files.push(("summary.json".into(), summary.into_bytes()));
     files.push((
         "junit.xml".into(),
-        junit::junit(all, extras.bakes).into_bytes(),
+        junit::junit(all, extras.bakes, extras.scenes).into_bytes(),
     ));
     let page = html::check_page(all, adapter, command, extras);
     files.push(("index.html".into(), page.into_bytes()));
-    write_folder(dir, &files)
+    write_folder_with(dir, |d| {
+        for (name, contents) in &files {
+            std::fs::write(d.join(name), contents)?;
+        }
+        scene_folders(&d.join("scenes"))
+    })
 }

@@ -4,7 +4,9 @@
 //! A pixel is a case of `shade_scene(n, v, p, base_color, metallic, perceptual_roughness,
 //! reflectance)`: the sum over the scene's lights of each light's kernel, times its colour.
 
-use super::file::{normalize, Light, Scene};
+use super::area::{AreaLight, Shape};
+use super::file::{cross, normalize, Light, Scene};
+use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion};
 use cpu_ref::punctual::{
     directional_light, point_light, point_light_intensity, spot_light, spot_light_intensity,
 };
@@ -39,15 +41,34 @@ pub enum LightTerm {
         illuminance: f32,
         color: [f32; 3],
     },
+    Area(AreaLight),
 }
 
 impl LightTerm {
-    /// The library kernel that computes this light's term.
-    pub fn kernel(&self) -> &'static str {
+    /// The library kernels that compute this light's term.
+    pub fn kernels(&self) -> Vec<&'static str> {
         match self {
-            LightTerm::Point { .. } => "point_light",
-            LightTerm::Spot { .. } => "spot_light",
-            LightTerm::Directional { .. } => "directional_light",
+            LightTerm::Point { .. } => vec!["point_light"],
+            LightTerm::Spot { .. } => vec!["spot_light"],
+            LightTerm::Directional { .. } => vec!["directional_light"],
+            LightTerm::Area(a) => a.kernels().to_vec(),
+        }
+    }
+
+    /// Whether this light leaves a pixel stable, from the envelope (lo, hi) of its
+    /// `scene_cosine_k` there (`cosines_wgsl`).
+    pub fn stable(&self, lo: f64, hi: f64) -> bool {
+        match self {
+            LightTerm::Area(a) => match a.shape {
+                // the kernels' derived domains (kernel/domains.rs, NOWHERE_GIRARD): a rectangle's
+                // and a long tube's illuminance has Girard's acos, which WGSL bounds only to
+                // 4096 ULP, so they have no stable domain where they shine
+                Shape::Rectangle { .. } | Shape::Tube { .. } => hi <= -(a.bounds().1 as f64),
+                Shape::Sphere { .. } | Shape::Disk { .. } => {
+                    horizon_stable(lo, hi, a.bounds().1 as f64)
+                }
+            },
+            _ => cosine_stable(lo, hi),
         }
     }
 }
@@ -101,13 +122,87 @@ pub fn light_terms(scene: &Scene) -> Vec<LightTerm> {
                 illuminance,
                 color,
             },
+            Light::Sphere {
+                position,
+                radius,
+                power,
+                color,
+                method,
+            } => LightTerm::Area(AreaLight {
+                shape: Shape::Sphere {
+                    center: position,
+                    radius,
+                },
+                power,
+                method,
+                color,
+            }),
+            Light::Disk {
+                position,
+                direction,
+                radius,
+                power,
+                color,
+                method,
+            } => LightTerm::Area(AreaLight {
+                shape: Shape::Disk {
+                    center: position,
+                    normal: normalize(direction),
+                    radius,
+                },
+                power,
+                method,
+                color,
+            }),
+            Light::Rectangle {
+                position,
+                right,
+                up,
+                size,
+                power,
+                color,
+                method,
+            } => {
+                let right = normalize(right);
+                // up made perpendicular to right: right × (up × right) is up's part across it
+                let up = normalize(cross(cross(right, up), right));
+                LightTerm::Area(AreaLight {
+                    shape: Shape::Rectangle {
+                        center: position,
+                        right,
+                        up,
+                        half_width: 0.5 * size[0],
+                        half_height: 0.5 * size[1],
+                    },
+                    power,
+                    method,
+                    color,
+                })
+            }
+            Light::Tube {
+                from,
+                to,
+                radius,
+                power,
+                color,
+                method,
+            } => LightTerm::Area(AreaLight {
+                shape: Shape::Tube {
+                    p0: from,
+                    p1: to,
+                    radius,
+                },
+                power,
+                method,
+                color,
+            }),
         })
         .collect()
 }
 
 /// An f32 as a WGSL f32 literal that reads back as the same value (Rust's shortest
 /// round-trip form, suffixed, so that it is not first an abstract float).
-fn lit(x: f32) -> String {
+pub(super) fn lit(x: f32) -> String {
     let s = format!("{x:?}");
     if s.starts_with('-') {
         format!("({s}f)")
@@ -116,7 +211,7 @@ fn lit(x: f32) -> String {
     }
 }
 
-fn vec3(v: [f32; 3]) -> String {
+pub(super) fn vec3(v: [f32; 3]) -> String {
     format!("vec3<f32>({}, {}, {})", lit(v[0]), lit(v[1]), lit(v[2]))
 }
 
@@ -166,14 +261,24 @@ pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
                 vec3(l),
                 lit(illuminance)
             ),
+            LightTerm::Area(a) => a.wgsl(),
         };
         body += &format!("    radiance += {call};\n");
     }
+    // the lobes' inputs the area lights' kernels take, as brdf_standard derives them
+    let lobes = if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
+        "    let diffuse_color = (1.0 - metallic) * base_color;\n\
+         \x20   let f0 = vec3<f32>(f0_from_reflectance(reflectance) * (1.0 - metallic)) + \
+         base_color * metallic;\n\
+         \x20   let f90 = f90_micro_occlusion(f0);\n"
+    } else {
+        ""
+    };
     format!(
         "\n// ---- composed by pbrcheck for {}: the sum of its lights\n\
          fn {SHADE}(n: vec3<f32>, v: vec3<f32>, p: vec3<f32>, base_color: vec3<f32>, \
          metallic: f32, perceptual_roughness: f32, reflectance: f32) -> vec3<f32> {{\n\
-         \x20   var radiance = vec3<f32>(0.0);\n{body}\x20   return radiance;\n}}\n",
+         {lobes}\x20   var radiance = vec3<f32>(0.0);\n{body}\x20   return radiance;\n}}\n",
         scene.path.display()
     )
 }
@@ -186,6 +291,10 @@ pub fn shade_twin<R: Real>(terms: &[LightTerm], x: &[R]) -> Vec3<R> {
     let c = |a: f32| R::from_f32(a);
     let (n, v, p, base_color) = (v3(0), v3(3), v3(6), v3(9));
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
+    let diffuse_color = base_color.scale(R::one() - metallic);
+    let dielectric = f0_from_reflectance(reflectance);
+    let f0 = base_color.map(|c| dielectric * (R::one() - metallic) + c * metallic);
+    let f90 = f90_micro_occlusion(f0);
     let mut radiance = Vec3::new(R::zero(), R::zero(), R::zero());
     for t in terms {
         let term = match *t {
@@ -247,6 +356,7 @@ pub fn shade_twin<R: Real>(terms: &[LightTerm], x: &[R]) -> Vec3<R> {
                     c(illuminance),
                 ) * c3(color)
             }
+            LightTerm::Area(a) => a.twin(n, v, p, diffuse_color, f0, f90, roughness),
         };
         radiance = radiance + term;
     }
@@ -273,6 +383,7 @@ pub fn white(terms: &[LightTerm], p: [f32; 3]) -> f64 {
                 position, power, ..
             } => power as f64 / pi / d2(position).max(1e-8) / pi,
             LightTerm::Directional { illuminance, .. } => illuminance as f64 / pi,
+            LightTerm::Area(a) => a.intensity() / d2(a.bounds().0).max(1e-8) / pi,
         })
         .sum()
 }
@@ -282,6 +393,24 @@ pub fn cosine_name(k: usize) -> String {
     format!("scene_cosine_{k}")
 }
 
+/// The name of spot light `k`'s cone ramp at a pixel: `scene_cone_k(p)`.
+pub fn cone_name(k: usize) -> String {
+    format!("scene_cone_{k}")
+}
+
+/// The share of the pixel's budget a spot's cone may take: the kernels' (kernel/domains.rs,
+/// LIGHT_SHARE in SPOT_STABLE).
+pub const CONE_SHARE: f64 = 1.0 / 8192.0;
+
+/// Whether a spot's cone, whose ramp t = ⟨spot_dir·−l⟩ scale + offset has the envelope (lo, hi)
+/// at a pixel, leaves it stable: the cone saturate(t)² is 0 there, or its envelope is within the
+/// cone's share of its value. Near the outer cone the ramp is a small difference of large terms
+/// and its rounding a large part of it.
+pub fn cone_stable(lo: f64, hi: f64) -> bool {
+    let (a, b) = (lo.clamp(0.0, 1.0).powi(2), hi.clamp(0.0, 1.0).powi(2));
+    b == 0.0 || b - a <= CONE_SHARE * b
+}
+
 /// The WGSL of each light's lighting cosine ⟨n·l⟩ at a pixel (n, p), the expression its kernel
 /// starts from (`dot(n, normalize(to_light))`, or `dot(n, l)` for the sun): interpreted with
 /// the envelope, it says where the cosine keeps too few bits for the pixel to be stable.
@@ -289,10 +418,35 @@ pub fn cosines_wgsl(terms: &[LightTerm]) -> String {
     let mut out = String::from("\n// ---- composed by pbrcheck: each light's ⟨n·l⟩ at a pixel\n");
     for (k, t) in terms.iter().enumerate() {
         let l = match *t {
-            LightTerm::Point { position, .. } | LightTerm::Spot { position, .. } => {
+            LightTerm::Point { position, .. } => format!("normalize({} - p)", vec3(position)),
+            LightTerm::Spot {
+                position,
+                spot_dir,
+                light_angle_scale,
+                light_angle_offset,
+                ..
+            } => {
+                // the ramp as get_angle_att computes it, before its saturate
+                out += &format!(
+                    "fn {}(p: vec3<f32>) -> f32 {{\n    return dot({}, -normalize({} - p)) * {} + {};\n}}\n",
+                    cone_name(k),
+                    vec3(spot_dir),
+                    vec3(position),
+                    lit(light_angle_scale),
+                    lit(light_angle_offset)
+                );
                 format!("normalize({} - p)", vec3(position))
             }
             LightTerm::Directional { l, .. } => vec3(l),
+            // the height of the light's bounding sphere's centre over the tangent plane
+            LightTerm::Area(a) => {
+                out += &format!(
+                    "fn {}(n: vec3<f32>, p: vec3<f32>) -> f32 {{\n    return dot(n, {} - p);\n}}\n",
+                    cosine_name(k),
+                    vec3(a.bounds().0)
+                );
+                continue;
+            }
         };
         out += &format!(
             "fn {}(n: vec3<f32>, p: vec3<f32>) -> f32 {{\n    return dot(n, {l});\n}}\n",
@@ -314,4 +468,13 @@ pub const COSINE_SHARE: f64 = 1.0 / 4096.0;
 /// light's whole term inherits it.
 pub fn cosine_stable(lo: f64, hi: f64) -> bool {
     hi <= 0.0 || (lo > 0.0 && hi - lo <= COSINE_SHARE * hi)
+}
+
+/// Whether an area light whose bounding sphere (radius `radius`) has its centre at height
+/// (lo, hi) over a pixel's tangent plane leaves the pixel stable: the light is wholly below the
+/// horizon (hi ≤ −radius), or wholly above it with the height's rounding within the cosine's
+/// share of the lowest point's height. Between, the horizon clips the light, where the kernels'
+/// own domains (kernel/domains.rs) band or exclude the cases; the scene does not judge there.
+pub fn horizon_stable(lo: f64, hi: f64, radius: f64) -> bool {
+    hi <= -radius || (lo > radius && hi - lo <= COSINE_SHARE * (lo - radius))
 }

@@ -1,5 +1,6 @@
 //! The scene file: TOML, read with serde; every error names the file and line:column.
 
+use super::area::Method;
 use crate::{Error, Location};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -110,6 +111,53 @@ pub enum Light {
         illuminance: f32,
         #[serde(default = "white")]
         color: [f32; 3],
+    },
+    /// Area lights (Frostbite 4.7): a Lambertian emitter of `power` lumens spread over its
+    /// area; `method` is how the diffuse lobe's illuminance is computed ("frostbite", the
+    /// default, or "monte_carlo").
+    Sphere {
+        position: [f32; 3],
+        radius: f32,
+        power: f32,
+        #[serde(default = "white")]
+        color: [f32; 3],
+        #[serde(default)]
+        method: Method,
+    },
+    /// One-sided: emits along `direction`.
+    Disk {
+        position: [f32; 3],
+        direction: [f32; 3],
+        radius: f32,
+        power: f32,
+        #[serde(default = "white")]
+        color: [f32; 3],
+        #[serde(default)]
+        method: Method,
+    },
+    /// One-sided: `size` = [width along `right`, height along `up`] in metres, emitting along
+    /// right × up (up is made perpendicular to right).
+    Rectangle {
+        position: [f32; 3],
+        right: [f32; 3],
+        up: [f32; 3],
+        size: [f32; 2],
+        power: f32,
+        #[serde(default = "white")]
+        color: [f32; 3],
+        #[serde(default)]
+        method: Method,
+    },
+    /// A capsule: the cylinder of `radius` about the segment `from`–`to` and two half-spheres.
+    Tube {
+        from: [f32; 3],
+        to: [f32; 3],
+        radius: f32,
+        power: f32,
+        #[serde(default = "white")]
+        color: [f32; 3],
+        #[serde(default)]
+        method: Method,
     },
 }
 
@@ -335,12 +383,57 @@ impl Scene {
                     illuminance,
                     ..
                 } => is_direction(*direction) && (0.0..f32::INFINITY).contains(illuminance),
+                Light::Sphere {
+                    position,
+                    radius,
+                    power,
+                    ..
+                } => finite(*position) && size(*radius) && (0.0..f32::INFINITY).contains(power),
+                Light::Disk {
+                    position,
+                    direction,
+                    radius,
+                    power,
+                    ..
+                } => {
+                    finite(*position)
+                        && is_direction(*direction)
+                        && size(*radius)
+                        && (0.0..f32::INFINITY).contains(power)
+                }
+                Light::Rectangle {
+                    position,
+                    right,
+                    up,
+                    size: wh,
+                    power,
+                    ..
+                } => {
+                    finite(*position)
+                        && is_direction(*right)
+                        && is_direction(cross(*right, *up))
+                        && wh.iter().all(|&x| size(x))
+                        && (0.0..f32::INFINITY).contains(power)
+                }
+                Light::Tube {
+                    from,
+                    to,
+                    radius,
+                    power,
+                    ..
+                } => {
+                    finite(*from)
+                        && is_direction(sub(*to, *from))
+                        && size(*radius)
+                        && (0.0..f32::INFINITY).contains(power)
+                }
             };
             if !ok {
                 return Err(fail(
                     s,
-                    "light: finite positions, nonzero directions, power and illuminance ≥ 0, \
-                     radius > 0, 0 ≤ inner < outer ≤ 90°"
+                    "light: finite positions, nonzero directions (a rectangle's up not along \
+                     its right, a tube's ends apart), power and illuminance ≥ 0, radii and \
+                     sizes > 0, 0 ≤ inner < outer ≤ 90°"
                         .into(),
                 ));
             }
@@ -395,6 +488,10 @@ pub fn normalize(a: [f32; 3]) -> [f32; 3] {
 }
 fn finite(a: [f32; 3]) -> bool {
     a.iter().all(|x| x.is_finite())
+}
+/// A length: positive and finite.
+fn size(x: f32) -> bool {
+    x > 0.0 && x.is_finite()
 }
 fn is_direction(a: [f32; 3]) -> bool {
     let l2 = a[0] * a[0] + a[1] * a[1] + a[2] * a[2];

@@ -1,8 +1,12 @@
-//! A scene's render as a folder people look at: the GPU's image and the reference's, their
-//! difference in units of the envelope, the verdict of every pixel, summary.json and index.html.
+//! A scene's render as a folder people look at: the GPU's image, the reference's and the
+//! truth's, the GPU's distance from the reference in units of the envelope, its error against
+//! the truth, the verdict of every pixel, summary.json and index.html.
 
 use super::render::{PixelCounts, SceneRender};
+use super::truth::relative_error;
+use super::viewer::{pixels_js, VIEWER_JS};
 use super::Scene;
+use crate::kernel::HALF_FLOAT_BUDGET;
 use crate::report::{escape, write_folder_with};
 use images::{to_srgb8, write_exr, write_png, Image};
 use std::path::Path;
@@ -19,6 +23,61 @@ pub const CONFORMANCE: [u8; 3] = [230, 30, 30];
 pub const CORRECTNESS: [u8; 3] = [220, 40, 220];
 pub const STABILITY: [u8; 3] = [250, 160, 20];
 pub const BACKGROUND: [u8; 3] = [0, 0, 0];
+/// Where the GPU's difference from the truth is within three of the truth's standard errors.
+pub const NOT_SIGNIFICANT: [u8; 3] = [40, 60, 140];
+
+/// The relative error against the truth below which the real-time value counts as the truth's:
+/// an f16 step of the pixel's white (`HALF_FLOAT_BUDGET`), what an HDR target can show.
+pub fn truth_floor(white: f64) -> f64 {
+    HALF_FLOAT_BUDGET * white
+}
+
+/// What the truth says of the render: over the pixels where the real-time value differs
+/// significantly from it, the mean and largest relative error.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct TruthSummary {
+    pub samples: usize,
+    pub significant: usize,
+    pub not_significant: usize,
+    pub mean_relative_error: f64,
+    pub max_relative_error: f64,
+    /// The largest standard error of the truth relative to its value (the worst channel).
+    pub max_relative_std_error: f64,
+}
+
+pub fn truth_summary(r: &SceneRender) -> TruthSummary {
+    let mut t = TruthSummary {
+        samples: r.samples,
+        ..TruthSummary::default()
+    };
+    let mut sum = 0.0;
+    for p in r.pixels.iter().flatten() {
+        let floor = truth_floor(p.white);
+        let (e, significant) = relative_error(p.gpu, &p.truth, floor);
+        if significant {
+            t.significant += 1;
+            sum += e;
+            t.max_relative_error = t.max_relative_error.max(e);
+        } else {
+            t.not_significant += 1;
+        }
+        for c in 0..3 {
+            let scale = p.truth.radiance[c].abs().max(floor).max(f64::MIN_POSITIVE);
+            t.max_relative_std_error = t.max_relative_std_error.max(p.truth.std_error[c] / scale);
+        }
+    }
+    if t.significant > 0 {
+        t.mean_relative_error = sum / t.significant as f64;
+    }
+    t
+}
+
+/// The grey of a relative error on a log scale: black at 10⁻⁴ or less, white at 1 or more.
+fn log_grey(e: f64) -> [u8; 3] {
+    let g = ((e.max(1e-4).log10() + 4.0) / 4.0).clamp(0.0, 1.0);
+    let g = (255.0 * g) as u8;
+    [g, g, g]
+}
 
 /// How far the GPU's value is from the reference's, in widths of the envelope (the worst
 /// channel); 0 where both are 0.
@@ -36,12 +95,26 @@ pub fn distance_in_envelopes(p: &super::render::Pixel) -> f64 {
         .fold(0.0, f64::max)
 }
 
-fn images(r: &SceneRender) -> (Image, Image, Vec<u8>, Vec<u8>) {
+/// The linear images and the coloured maps of a render.
+struct Images {
+    gpu: Image,
+    reference: Image,
+    truth: Image,
+    truth_std_error: Image,
+    distance: Vec<u8>,
+    verdicts: Vec<u8>,
+    truth_error: Vec<u8>,
+}
+
+fn images(r: &SceneRender) -> Images {
     let n = r.width * r.height;
     let mut gpu = vec![[0f32; 3]; n];
     let mut reference = vec![[0f32; 3]; n];
+    let mut truth = vec![[0f32; 3]; n];
+    let mut truth_std_error = vec![[0f32; 3]; n];
     let mut distance = vec![0u8; n * 3];
     let mut verdicts = vec![0u8; n * 3];
+    let mut truth_error = vec![0u8; n * 3];
     for (i, p) in r.pixels.iter().enumerate() {
         let Some(p) = p else {
             verdicts[3 * i..3 * i + 3].copy_from_slice(&BACKGROUND);
@@ -49,6 +122,15 @@ fn images(r: &SceneRender) -> (Image, Image, Vec<u8>, Vec<u8>) {
         };
         gpu[i] = p.gpu;
         reference[i] = p.reference.map(|x| x as f32);
+        truth[i] = p.truth.radiance.map(|x| x as f32);
+        truth_std_error[i] = p.truth.std_error.map(|x| x as f32);
+        let (e, significant) = relative_error(p.gpu, &p.truth, truth_floor(p.white));
+        let c = if significant {
+            log_grey(e)
+        } else {
+            NOT_SIGNIFICANT
+        };
+        truth_error[3 * i..3 * i + 3].copy_from_slice(&c);
         // grey up to one envelope width, then red: the GPU is outside what WGSL allows
         let d = distance_in_envelopes(p);
         let c = if d <= 1.0 {
@@ -75,13 +157,23 @@ fn images(r: &SceneRender) -> (Image, Image, Vec<u8>, Vec<u8>) {
         height: r.height,
         rgb,
     };
-    (image(gpu), image(reference), distance, verdicts)
+    Images {
+        gpu: image(gpu),
+        reference: image(reference),
+        truth: image(truth),
+        truth_std_error: image(truth_std_error),
+        distance,
+        verdicts,
+        truth_error,
+    }
 }
 
-/// The command that shows one pixel's inputs, values and verdicts again.
+/// The command that shows one pixel's inputs, values and verdicts again (at the size rendered,
+/// which `--size` may have changed from the camera's).
 pub fn reproduce(scene: &Scene, x: usize, y: usize, shader_flags: &str) -> String {
+    let [w, h] = scene.camera.size;
     format!(
-        "pbrcheck render {} --pixel {x},{y}{shader_flags}",
+        "pbrcheck render {} --size {w} {h} --pixel {x},{y}{shader_flags}",
         scene.path.display()
     )
 }
@@ -110,47 +202,105 @@ pub fn summary(
         "scene": scene.path.display().to_string(),
         "size": [r.width, r.height],
         "effects": r.effects,
+        "functions": r.functions,
         "pass": r.passed(),
+        "stable": r.stable(),
         "pixels": r.counts(),
+        "truth": truth_summary(r),
         "failing_pixels": failing,
     })
 }
 
+/// PASS or FAIL (conformance and correctness), and whether stability held where judged.
+pub fn verdict(r: &SceneRender) -> &'static str {
+    match (r.passed(), r.stable()) {
+        (true, true) => "PASS",
+        (true, false) => "PASS (unstable pixels)",
+        (false, _) => "FAIL",
+    }
+}
+
+/// The page's style: the viewer's stage, frame and layers; the maps' colour bars.
+const STYLE: &str = "body{font:14px/1.4 system-ui,sans-serif;margin:2em;max-width:1200px}\
+td{padding:2px 12px}figure{display:inline-block;margin:0 1em 1em 0;vertical-align:top}\
+figure img{image-rendering:pixelated;width:384px;border:1px solid #ccc}\
+.key span{display:inline-block;width:1em;height:1em;vertical-align:middle;margin:0 4px 0 12px}\
+.toolbar{margin:0.5em 0}.toolbar button.on{background:#36c;color:#fff}\
+#stage{position:relative;overflow:hidden;border:1px solid #ccc;background:#222;cursor:crosshair}\
+#frame{position:relative;transform-origin:0 0}\
+#frame img{position:absolute;left:0;top:0;width:100%;height:100%;image-rendering:pixelated}\
+#pair{display:none;gap:4px}#pair img{image-rendering:pixelated}\
+#readout{min-height:8em;background:#f6f6f6;padding:8px}\
+.bar{display:inline-block;width:240px;height:12px;border:1px solid #999;vertical-align:middle}\
+.ticks{display:flex;justify-content:space-between;width:244px;font-size:12px}\
+body.only{margin:0}body.only>*{display:none}body.only>#stage{display:block}";
+
 fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> String {
-    let verdict = if r.passed() { "PASS" } else { "FAIL" };
+    let verdict = verdict(r);
+    let t = truth_summary(r);
     let row = |name: &str, n: usize| format!("<tr><td>{name}</td><td>{n}</td></tr>");
+    let rgb = |c: [u8; 3]| format!("rgb({},{},{})", c[0], c[1], c[2]);
+    let layers = "<option value=gpu>GPU</option><option value=reference>reference</option>\
+                  <option value=truth>truth</option>";
     format!(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>pbrcheck: {title}</title>\
-         <style>body{{font:14px system-ui,sans-serif;margin:2em}} figure{{display:inline-block;\
-         margin:0 1em 1em 0}} img{{image-rendering:pixelated;width:{w2}px;border:1px solid #ccc}}\
-         td{{padding:2px 12px}} .key span{{display:inline-block;width:1em;height:1em;\
-         vertical-align:middle;margin:0 4px 0 12px}}</style></head><body>\
+         <style>{STYLE}</style></head><body>\
          <h1>{title}: {verdict}</h1><p><code>{command}</code></p>\
          <p>{w} × {h} pixels; effects: {effects}. Every pixel that sees an object is a case of \
          <code>shade_scene</code>: the GPU's value against the f32 envelope of its WGSL, the \
-         WGSL's mathematics against the cpu_ref twins composed the same way.</p>\
+         WGSL's mathematics against the cpu_ref twins composed the same way. A pixel failing \
+         conformance or correctness fails the scene; stability is judged where each light's \
+         domain allows and reported.</p>\
          <table>{rows}</table><p>worst ULP error: {ulp:.1}</p>\
-         <figure><img src=\"gpu.png\"><figcaption>GPU</figcaption></figure>\
-         <figure><img src=\"reference.png\"><figcaption>CPU reference</figcaption></figure>\
-         <figure><img src=\"distance.png\"><figcaption>|GPU − reference| in envelope widths: \
-         black 0, white 1 (square root scale), red beyond</figcaption></figure>\
-         <figure><img src=\"verdicts.png\"><figcaption class=\"key\">verdicts:\
-         <span style=\"background:rgb{pass:?}\"></span>pass\
-         <span style=\"background:rgb{conf:?}\"></span>conformance\
-         <span style=\"background:rgb{corr:?}\"></span>correctness\
-         <span style=\"background:rgb{stab:?}\"></span>stability</figcaption></figure>\
-         <p>Linear radiance: gpu.exr, reference.exr; the previews at EV100 {ev}.</p>\
+         <h2>GPU, reference and truth</h2>\
+         <div class=toolbar><button data-mode=two-up>two-up</button>\
+         <button data-mode=swipe>swipe</button><button data-mode=blend>blend</button>\
+         <button data-mode=flicker>flicker</button><button data-mode=difference>difference</button>\
+         &nbsp; A <select id=pick-a>{layers}</select> B <select id=pick-b>{layers}</select>\
+         &nbsp; <input type=range id=split min=0 max=1 step=0.01 title=\"swipe position, blend \
+         weight\"> &nbsp; <button id=zoom-out>−</button><button id=zoom-fit>fit</button>\
+         <button id=zoom-in>+</button></div>\
+         <div id=stage><div id=frame><img id=layer-a alt=A><img id=layer-b alt=B></div>\
+         <div id=pair><img id=two-a alt=A><img id=two-b alt=B></div></div>\
+         <p id=caption></p><pre id=readout>Move the pointer over the image for the pixel's \
+         values; drag to pan, the wheel zooms.</pre>\
+         <h2>Maps</h2>\
+         <figure><img src=\"distance.png\" alt=\"distance\"><figcaption>|GPU − reference| in \
+         envelope widths<br><span class=bar style=\"background:linear-gradient(to right,\
+         #000,#fff)\"></span> \
+         <span class=bar style=\"width:20px;background:#f00\"></span>\
+         <div class=ticks><span>0</span><span>0.25</span><span>1</span></div>square root \
+         scale; red: beyond 1, outside what WGSL allows</figcaption></figure>\
+         <figure><img src=\"truth_error.png\" alt=\"truth error\"><figcaption>|GPU − truth| / \
+         truth<br><span class=bar style=\"background:linear-gradient(to right,#000,#fff)\">\
+         </span> <span class=bar style=\"width:20px;background:{ns}\"></span>\
+         <div class=ticks><span>10⁻⁴</span><span>10⁻²</span><span>1</span></div>log scale; \
+         blue: within 3 standard errors of the truth</figcaption></figure>\
+         <figure><img src=\"verdicts.png\" alt=\"verdicts\"><figcaption class=\"key\">verdicts:\
+         <span style=\"background:{pass}\"></span>pass\
+         <span style=\"background:{conf}\"></span>conformance\
+         <span style=\"background:{corr}\"></span>correctness\
+         <span style=\"background:{stab}\"></span>stability</figcaption></figure>\
+         <h2>Against the ground truth</h2><p>The truth integrates the BRDF (Lambert and the \
+         GGX lobe) against each area light by Monte Carlo, {samples} samples per light and pixel \
+         (multiple importance sampling); a punctual light's term is exact. Lighting is direct \
+         and unoccluded, as the real-time terms' is. Where the GPU differs from the truth by \
+         more than three standard errors: mean relative error {mean:.2e}, largest {max:.2e} \
+         ({sig} pixels); {not_sig} pixels within the truth's noise. The truth's largest \
+         relative standard error: {se:.2e}.</p>\
+         <p>Linear radiance: gpu.exr, reference.exr, truth.exr and truth_stderr.exr; the \
+         previews at EV100 {ev}. The composed module: scene.wgsl; what the GPU ran: \
+         compute.wgsl.</p><script src=\"pixels.js\"></script><script src=\"viewer.js\"></script>\
          </body></html>",
         title = escape(&scene.path.display().to_string()),
         command = escape(command),
         w = r.width,
         h = r.height,
-        w2 = (r.width * 2).min(640),
         effects = r.effects.join(", "),
         rows = [
             row("pixels that see an object", c.pixels),
             row(
-                "stability judged (every light's ⟨n·l⟩ within its share)",
+                "stability judged (every light's domain: ⟨n·l⟩ or its horizon)",
                 c.in_domain
             ),
             row("judged", c.judged),
@@ -161,11 +311,18 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
         ]
         .concat(),
         ulp = c.worst_ulp,
-        pass = (PASS[0], PASS[1], PASS[2]),
-        conf = (CONFORMANCE[0], CONFORMANCE[1], CONFORMANCE[2]),
-        corr = (CORRECTNESS[0], CORRECTNESS[1], CORRECTNESS[2]),
-        stab = (STABILITY[0], STABILITY[1], STABILITY[2]),
+        pass = rgb(PASS),
+        conf = rgb(CONFORMANCE),
+        corr = rgb(CORRECTNESS),
+        stab = rgb(STABILITY),
+        ns = rgb(NOT_SIGNIFICANT),
         ev = scene.camera.ev100,
+        samples = t.samples,
+        mean = t.mean_relative_error,
+        max = t.max_relative_error,
+        sig = t.significant,
+        not_sig = t.not_significant,
+        se = t.max_relative_std_error,
     )
 }
 
@@ -178,27 +335,44 @@ pub fn write(
     command: &str,
     shader_flags: &str,
 ) -> std::io::Result<()> {
-    let (gpu, reference, distance, verdicts) = images(r);
+    write_folder_with(dir, |d| fill(d, scene, r, command, shader_flags))
+}
+
+/// Write the render's files into the folder `d` (made if missing): what `write` puts in its
+/// folder, and a check's report under scenes/.
+pub fn fill(
+    d: &Path,
+    scene: &Scene,
+    r: &SceneRender,
+    command: &str,
+    shader_flags: &str,
+) -> std::io::Result<()> {
+    let im = images(r);
     let k = exposure(scene.camera.ev100);
     let summary = serde_json::to_string_pretty(&summary(scene, r, command, shader_flags))
         .map_err(std::io::Error::other)?;
     let page = page(scene, r, &r.counts(), command);
     let io = |e: images::ImageError| std::io::Error::other(e.to_string());
-    write_folder_with(dir, |d| {
-        write_exr(&d.join("gpu.exr"), &gpu).map_err(io)?;
-        write_exr(&d.join("reference.exr"), &reference).map_err(io)?;
-        write_png(&d.join("gpu.png"), r.width, r.height, &to_srgb8(&gpu, k)).map_err(io)?;
-        write_png(
-            &d.join("reference.png"),
-            r.width,
-            r.height,
-            &to_srgb8(&reference, k),
-        )
-        .map_err(io)?;
-        write_png(&d.join("distance.png"), r.width, r.height, &distance).map_err(io)?;
-        write_png(&d.join("verdicts.png"), r.width, r.height, &verdicts).map_err(io)?;
+    let (w, h) = (r.width, r.height);
+    std::fs::create_dir_all(d)?;
+    {
+        for (name, linear) in [
+            ("gpu", &im.gpu),
+            ("reference", &im.reference),
+            ("truth", &im.truth),
+        ] {
+            write_exr(&d.join(format!("{name}.exr")), linear).map_err(io)?;
+            write_png(&d.join(format!("{name}.png")), w, h, &to_srgb8(linear, k)).map_err(io)?;
+        }
+        write_exr(&d.join("truth_stderr.exr"), &im.truth_std_error).map_err(io)?;
+        write_png(&d.join("distance.png"), w, h, &im.distance).map_err(io)?;
+        write_png(&d.join("verdicts.png"), w, h, &im.verdicts).map_err(io)?;
+        write_png(&d.join("truth_error.png"), w, h, &im.truth_error).map_err(io)?;
         std::fs::write(d.join("summary.json"), summary)?;
-        std::fs::write(d.join("scene.wgsl"), &r.wgsl)?;
+        std::fs::write(d.join("pixels.js"), pixels_js(scene, r))?;
+        std::fs::write(d.join("viewer.js"), VIEWER_JS)?;
+        std::fs::write(d.join("scene.wgsl"), &r.module)?;
+        std::fs::write(d.join("compute.wgsl"), &r.wgsl)?;
         std::fs::write(d.join("index.html"), page)
-    })
+    }
 }

@@ -3,19 +3,24 @@
 //! The GPU rasterizes the G-buffer (raster.rs) and shades it with the composed function
 //! `shade_scene` in the generated compute wrapper; the CPU reads the G-buffer back and, on the
 //! very f32 inputs the GPU shaded, interprets the same function's naga IR (envelope and interval)
-//! and evaluates the cpu_ref twins composed the same way. For punctual lights there is no
-//! integral to approximate: the reference is the ground truth.
+//! and evaluates the cpu_ref twins composed the same way; the ground truth (truth.rs) integrates
+//! the BRDF against each light at the same points.
+//!
+//! The module is composed from only what the scene calls for: `shade_scene` and the library
+//! functions it reaches in the call graph (shader::prune); every other function is blanked.
 
 use super::compose::{
-    cosine_name, cosine_stable, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
+    cone_name, cone_stable, cosine_name, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
     LightTerm, SHADE, SHADE_INPUTS,
 };
 use super::file::Scene;
 use super::raster::{rasterize, GBuffer};
+use super::truth::{truth, Estimate};
 use crate::check::{interpret, judge, Verdict, CPU_CHUNK};
 use crate::gpu::wrapper::compile_wrapper;
 use crate::gpu::Gpu;
 use crate::kernel::HALF_FLOAT_BUDGET;
+use crate::shader::prune::{prune, readable};
 use crate::shader::{Program, Source};
 use crate::Error;
 use rayon::prelude::*;
@@ -33,6 +38,10 @@ pub struct Pixel {
     pub envelope: [(f64, f64); 3],
     pub reference: [f64; 3],
     pub verdict: Verdict,
+    /// The ground truth at this pixel's point (truth.rs).
+    pub truth: Estimate,
+    /// The radiance scale the pixel's verdicts judge widths against (compose::white).
+    pub white: f64,
 }
 
 /// A scene's render and its verdicts.
@@ -41,8 +50,15 @@ pub struct SceneRender {
     pub height: usize,
     /// The kernels `shade_scene` calls: the effects this scene needs.
     pub effects: Vec<&'static str>,
-    /// The composed WGSL, as the GPU ran it (library and `shade_scene`).
+    /// Every function of the composed module: `shade_scene`, what it calls, directly or not.
+    pub functions: Vec<String>,
+    /// The composed module, as a file to read or lift: the library's functions `shade_scene`
+    /// needs, the library's constants and types, and `shade_scene`.
+    pub module: String,
+    /// The compute shader the GPU ran (the composed module and its generated wrapper).
     pub wgsl: String,
+    /// The ground truth's iterations per area light and pixel.
+    pub samples: usize,
     /// Per pixel, top row first; `None` where no object is seen (radiance 0 on both sides).
     pub pixels: Vec<Option<Pixel>>,
 }
@@ -79,10 +95,18 @@ impl SceneRender {
         c
     }
 
-    /// Every pixel passes conformance, correctness and stability.
+    /// Every pixel passes conformance and correctness: the GPU computes what its WGSL says,
+    /// and the WGSL what the twins say. (Stability is a property of the scene's pixels, judged
+    /// by domains derived for the kernels' canonical frame, which a scene's general frames
+    /// exceed in places: docs/FINDINGS.md. It is reported, `stable`, and does not fail it.)
     pub fn passed(&self) -> bool {
         let c = self.counts();
-        c.conformance_failures + c.correctness_failures + c.stability_failures == 0
+        c.conformance_failures + c.correctness_failures == 0
+    }
+
+    /// Every pixel in its stability domain is stable.
+    pub fn stable(&self) -> bool {
+        self.counts().stability_failures == 0
     }
 
     /// The pixels that fail a verdict, worst ULP first.
@@ -103,7 +127,7 @@ impl SceneRender {
 
 /// The names of the kernels the lights call, once each.
 fn effects(terms: &[LightTerm]) -> Vec<&'static str> {
-    let mut e: Vec<&'static str> = terms.iter().map(LightTerm::kernel).collect();
+    let mut e: Vec<&'static str> = terms.iter().flat_map(LightTerm::kernels).collect();
     e.sort();
     e.dedup();
     e
@@ -128,21 +152,71 @@ fn inputs(scene: &Scene, g: &GBuffer) -> Vec<(usize, Vec<f32>)> {
         .collect()
 }
 
-/// Render `scene` with `library` (the shipped shaders or the user's) and judge every pixel;
-/// `progress` hears what is being done.
-pub fn render(
-    gpu: &Gpu,
-    library: &Source,
-    scene: &Scene,
-    progress: &dyn Fn(&str),
-) -> Result<SceneRender, Error> {
+/// A scene's shading, composed: its lights' terms and the module with only what they need.
+pub struct Composed {
+    pub terms: Vec<LightTerm>,
+    /// `shade_scene`, each light's `scene_cosine_k` and what they call (shader::prune).
+    pub program: Program,
+    /// The module as a file to read or lift: `shade_scene`, the library functions it needs,
+    /// the library's constants and types.
+    pub module: String,
+    /// Every function of `program`.
+    pub functions: Vec<String>,
+}
+
+/// Compose `scene`'s shading from `library`: `shade_scene` and the cosines appended, then every
+/// function they do not reach blanked.
+pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
     let terms = light_terms(scene);
     let mut source = library.clone();
     source.push(
         format!("{} (composed)", scene.path.display()),
         &(shade_wgsl(scene, &terms) + &cosines_wgsl(&terms)),
     );
-    let program = Program::compile(source)?;
+    let whole = Program::compile(source)?;
+    let mut roots = vec![SHADE.to_string()];
+    roots.extend((0..terms.len()).map(cosine_name));
+    for (k, t) in terms.iter().enumerate() {
+        if matches!(t, LightTerm::Spot { .. }) {
+            roots.push(cone_name(k));
+        }
+    }
+    let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
+    let program = prune(&whole, &roots)?;
+    let module = readable(&prune(&whole, &[SHADE])?.source);
+    let functions = program
+        .module
+        .functions
+        .iter()
+        .filter_map(|(_, f)| f.name.clone())
+        .collect();
+    Ok(Composed {
+        terms,
+        program,
+        module,
+        functions,
+    })
+}
+
+/// The seed of the ground truth's streams.
+pub const TRUTH_SEED: u64 = 1;
+
+/// Render `scene` with `library` (the shipped shaders or the user's), judge every pixel, and
+/// integrate the truth with `samples` iterations per area light and pixel; `progress` hears
+/// what is being done.
+pub fn render(
+    gpu: &Gpu,
+    library: &Source,
+    scene: &Scene,
+    samples: usize,
+    progress: &dyn Fn(&str),
+) -> Result<SceneRender, Error> {
+    let Composed {
+        terms,
+        program,
+        module,
+        functions,
+    } = compose(library, scene)?;
     let composed = |name: &str| {
         program
             .reflect(name)
@@ -151,6 +225,12 @@ pub fn render(
     let reflected = composed(SHADE)?;
     let cosines = (0..terms.len())
         .map(|k| composed(&cosine_name(k)))
+        .collect::<Result<Vec<_>, _>>()?;
+    let cones = terms
+        .iter()
+        .enumerate()
+        .filter(|(_, t)| matches!(t, LightTerm::Spot { .. }))
+        .map(|(k, _)| composed(&cone_name(k)))
         .collect::<Result<Vec<_>, _>>()?;
     progress("G-buffer");
     let g = rasterize(gpu, scene)?;
@@ -164,7 +244,9 @@ pub fn render(
     } else {
         gpu.run(&kernel, &args, n)
     };
-    progress("the CPU reference");
+    progress(&format!(
+        "the CPU reference and the truth ({samples} samples per area light)"
+    ));
     let judged: Vec<Result<Vec<Pixel>, Error>> = cases
         .par_chunks(CPU_CHUNK)
         .enumerate()
@@ -180,10 +262,17 @@ pub fn render(
                 .flat_map(|(_, x)| [x[0], x[1], x[2], x[6], x[7], x[8]])
                 .collect();
             let mut stable = vec![true; m];
-            for c in &cosines {
+            for (c, t) in cosines.iter().zip(&terms) {
                 let e = interpret::<Envelope>(&program, c, &np, m)?;
                 for (s, e) in stable.iter_mut().zip(&e) {
-                    *s &= cosine_stable(e.lo, e.hi);
+                    *s &= t.stable(e.lo, e.hi);
+                }
+            }
+            let p: Vec<f32> = chunk.iter().flat_map(|(_, x)| [x[6], x[7], x[8]]).collect();
+            for c in &cones {
+                let e = interpret::<Envelope>(&program, c, &p, m)?;
+                for (s, e) in stable.iter_mut().zip(&e) {
+                    *s &= cone_stable(e.lo, e.hi);
                 }
             }
             Ok(chunk
@@ -218,6 +307,8 @@ pub fn render(
                         envelope: [0, 1, 2].map(|c| (e[c].lo, e[c].hi)),
                         reference: rv,
                         verdict,
+                        truth: truth(&terms, *i, x, samples, TRUTH_SEED),
+                        white,
                     }
                 })
                 .collect())
@@ -234,7 +325,10 @@ pub fn render(
         width: g.width,
         height: g.height,
         effects: effects(&terms),
+        functions,
+        module,
         wgsl,
+        samples,
         pixels,
     })
 }

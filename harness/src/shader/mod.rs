@@ -2,6 +2,7 @@
 //! signature, and generating the compute wrapper from that reflection (no hand-written glue).
 
 use crate::{Error, Location};
+pub mod prune;
 mod reflect;
 
 pub use reflect::{Reflected, Ty, WRAPPER_WORKGROUP};

@@ -1,12 +1,37 @@
-//! Scenes: the shipped scene renders with every pixel passing; the G-buffer sees what an
-//! independent ray caster sees; a wrong shading function fails the scene where it is wrong;
-//! a scene file with errors names its line and column.
+//! Scenes: the shipped scenes render with every pixel passing; the G-buffer sees what an
+//! independent ray caster sees; a wrong shading function fails the scene where it is wrong; a
+//! scene file with errors names its line and column; a scene composes only what its lights
+//! need; `render` and `check --scene` write what they say. Area lights and the truth in
+//! area.rs, the report in a browser in browser.rs.
 
+mod area;
+mod browser;
+#[path = "../common/mod.rs"]
 mod common;
 
-use harness::scene::{render, Scene};
+use harness::scene::{compose, render, Scene};
 use harness::shader::{mutated_library, Source};
+use std::collections::BTreeSet;
 use std::path::Path;
+
+/// The truth's iterations per area light and pixel in these tests: its standard error is then
+/// a few percent of a pixel's value, which the tests that use it take into account.
+const SAMPLES: usize = 64;
+
+fn shipped_scene(name: &str) -> Scene {
+    Scene::load(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(name),
+    )
+    .unwrap()
+}
+
+/// `scene` at w × h pixels: the tests render the shipped scenes smaller than they ship.
+fn at_size(mut scene: Scene, w: u32, h: u32) -> Scene {
+    scene.camera.size = [w, h];
+    scene
+}
 
 fn roughness_scene() -> Scene {
     Scene::load(Path::new(concat!(
@@ -75,9 +100,9 @@ fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
 #[test]
 fn the_shipped_scene_renders_and_every_pixel_passes() {
     let scene = roughness_scene();
-    let r = render(common::gpu(), &Source::shipped(), &scene, &|_| {}).unwrap();
+    let r = render(common::gpu(), &Source::shipped(), &scene, SAMPLES, &|_| {}).unwrap();
     let c = r.counts();
-    assert!(r.passed(), "{c:?}");
+    assert!(r.passed() && r.stable(), "{c:?}");
     assert_eq!(r.effects, ["directional_light", "point_light"]);
     // Which pixels see an object, and how far away, as an f64 ray caster finds them. The GPU
     // casts in f32: its ray direction is off by a few 1e-7 radians, which moves a hit by
@@ -129,19 +154,44 @@ fn every_shipped_scene_passes() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "toml") {
             let scene = Scene::load(&path).unwrap();
-            let r = render(common::gpu(), &Source::shipped(), &scene, &|_| {}).unwrap();
-            assert!(r.passed(), "{}: {:?}", path.display(), r.counts());
+            let [w, h] = scene.camera.size;
+            let scene = at_size(scene, w / 2, h / 2);
+            let r = render(common::gpu(), &Source::shipped(), &scene, SAMPLES, &|_| {}).unwrap();
+            let c = r.counts();
+            let name = path.file_name().unwrap().to_string_lossy();
+            if name == "area_disk.toml" {
+                // Frostbite's disk specular at the sharpest highlight, unstable in a general
+                // frame only (the_disk_highlight_is_unstable_in_a_general_frame_only)
+                assert!(
+                    c.conformance_failures + c.correctness_failures == 0,
+                    "{c:?}"
+                );
+                for p in r.failing() {
+                    assert_eq!(p.inputs[13], 0.2, "{name} ({}, {})", p.x, p.y);
+                }
+            } else {
+                assert!(r.passed() && r.stable(), "{name}: {c:?}");
+            }
+            // stability is judged somewhere: where a light has a stable domain, on most
+            assert!(c.in_domain > 0, "{name}: {c:?}");
             seen += 1;
         }
     }
-    assert!(seen >= 2);
+    assert!(seen >= 6);
 }
 
 #[test]
 fn a_wrong_distribution_fails_the_scene_in_correctness() {
     // D_GGX_Lagrange without its 1/π: every lit specular pixel is off by a factor of π
     let program = mutated_library("brdf.wgsl", "return k * k * INV_PI;", "return k * k;").unwrap();
-    let r = render(common::gpu(), &program.source, &roughness_scene(), &|_| {}).unwrap();
+    let r = render(
+        common::gpu(),
+        &program.source,
+        &roughness_scene(),
+        SAMPLES,
+        &|_| {},
+    )
+    .unwrap();
     let c = r.counts();
     assert!(!r.passed());
     assert!(c.correctness_failures > c.pixels / 4, "{c:?}");
@@ -213,6 +263,11 @@ fn render_writes_the_images_and_exits_by_the_verdicts() {
         "distance.png",
         "verdicts.png",
         "scene.wgsl",
+        "compute.wgsl",
+        "truth.exr",
+        "truth_stderr.exr",
+        "truth.png",
+        "truth_error.png",
     ] {
         assert!(dir.join(f).exists(), "{f}");
     }
@@ -291,4 +346,193 @@ fn the_sun_at_a_terminator_is_unstable_in_a_general_frame_only() {
         let canonical = width([0.0, 0.0, 1.0], vc, lc, r);
         assert!(canonical < 1.0 / 2048.0, "{canonical}");
     }
+}
+
+/// A scene of `lights` (TOML [[light]] tables) over a grey floor of pure Lambert (reflectance 0
+/// gives f0 = 0 and f90 = 0: Schlick's Fresnel, and with it the specular lobe, is exactly 0),
+/// seen from above.
+fn floor_scene(lights: &str, size: [u32; 2]) -> Scene {
+    let text = format!(
+        "[camera]\nposition = [0.0, 3.0, 3.0]\ntarget = [0.0, 0.0, 0.0]\nfov = 40.0\n\
+         size = [{}, {}]\n\n[[material]]\nname = \"grey\"\nbase_color = [0.5, 0.5, 0.5]\n\
+         roughness = 0.6\nreflectance = 0.0\n\n[[plane]]\npoint = [0.0, 0.0, 0.0]\n\
+         normal = [0.0, 1.0, 0.0]\nmaterial = \"grey\"\n\n{lights}",
+        size[0], size[1]
+    );
+    Scene::parse(Path::new("floor.toml"), &text).unwrap()
+}
+
+/// The names of the functions a WGSL file defines, read from its text.
+fn defined_functions(wgsl: &str) -> Vec<String> {
+    wgsl.lines()
+        .filter_map(|l| l.strip_prefix("fn "))
+        .map(|l| l[..l.find('(').unwrap()].trim().to_string())
+        .collect()
+}
+
+#[test]
+fn a_scene_composes_only_the_functions_its_lights_need() {
+    let point = "[[light]]\nkind = \"point\"\nposition = [0.0, 2.0, 0.0]\npower = 1000.0\n";
+    let sphere =
+        "[[light]]\nkind = \"sphere\"\nposition = [1.0, 2.0, 0.0]\nradius = 0.2\npower = 1000.0\n";
+    let composed =
+        |lights: &str| compose(&Source::shipped(), &floor_scene(lights, [8, 8])).unwrap();
+    let with_point = composed(point);
+    // absence: nothing of the area lights, LTC, IBL or sampling files, in the functions run or
+    // in the module written
+    for (file, text) in harness::shader::SHIPPED {
+        if ["area", "ltc", "ibl", "sampling"]
+            .iter()
+            .any(|f| file.contains(f))
+        {
+            for name in defined_functions(text) {
+                assert!(!with_point.functions.contains(&name), "{name} of {file}");
+                assert!(
+                    !with_point.module.contains(&format!("fn {name}(")),
+                    "{name}"
+                );
+            }
+        }
+    }
+    assert!(with_point.functions.contains(&"point_light".to_string()));
+    // the module written is the library without test scaffolding, and compiles on its own
+    assert!(
+        !with_point.module.contains("scene_cosine") && !with_point.module.contains("scene_cone")
+    );
+    let mut alone = Source::new();
+    alone.push("scene.wgsl", &with_point.module);
+    let program = harness::shader::Program::compile(alone).unwrap();
+    assert!(program.function("shade_scene").is_some());
+    // presence: a sphere light adds exactly its kernels and what they call (area.wgsl's sphere
+    // light: the luminance, the cap's illuminance with its acos, the representative direction
+    // and its normalization, the lobe at that direction (with brdf_standard's D_GGX_Lagrange,
+    // already there); Lambert for its diffuse; its horizon test)
+    let with_both = composed(&format!("{point}\n{sphere}"));
+    let names = |c: &harness::scene::Composed| c.functions.iter().cloned().collect::<BTreeSet<_>>();
+    let added: BTreeSet<String> = names(&with_both)
+        .difference(&names(&with_point))
+        .cloned()
+        .collect();
+    let expected: BTreeSet<String> = [
+        "sphere_light_luminance",
+        "sphere_light_illuminance",
+        "illuminance_sphere_or_disk",
+        "acos_from_atan",
+        "sphere_light_specular",
+        "sphere_representative_direction",
+        "sphere_light_specular_from",
+        "sphere_normalization",
+        "representative_point_specular",
+        "Fd_Lambert",
+        "scene_cosine_1",
+    ]
+    .map(String::from)
+    .into();
+    assert_eq!(added, expected);
+}
+
+#[test]
+fn render_emits_the_composed_module_and_refuses_bad_sizes() {
+    let dir = std::env::temp_dir().join(format!("pbrcheck-emit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("shade.wgsl");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/area_tube.toml");
+    let (code, _, err) =
+        common::pbrcheck(&["render", scene, "--emit-wgsl", file.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let module = std::fs::read_to_string(&file).unwrap();
+    assert!(module.contains("fn shade_scene(") && module.contains("fn tube_light_specular("));
+    assert!(!module.contains("fn sphere_light_specular(") && !module.contains("fn point_light("));
+    let never = dir.join("never");
+    for bad in [
+        &["--size", "0", "10"][..],
+        &["--size", "4096", "4096"],
+        &["--samples", "0"],
+    ] {
+        let mut args = vec!["render", scene, "--out", never.to_str().unwrap()];
+        args.extend(bad);
+        let (code, _, err) = common::pbrcheck(&args);
+        assert_eq!(code, 2, "{bad:?}: {err}");
+        assert!(!never.exists());
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn check_renders_scenes_into_its_report_and_fails_by_their_pixels() {
+    let dir = std::env::temp_dir().join(format!("pbrcheck-check-scene-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let report = dir.join("report");
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/area_sphere.toml");
+    let small = [
+        "--size",
+        "32",
+        "16",
+        "--samples",
+        "4",
+        "--no-bakes",
+        "--no-lights-cost",
+        "--no-ibl-cost",
+    ];
+    let run = |shader: &[&str]| {
+        let mut args = vec![
+            "check", "--kernel", "D_GGX", "--cases", "100", "--scene", scene,
+        ];
+        args.extend(small);
+        args.extend(shader);
+        args.extend(["--report", report.to_str().unwrap()]);
+        common::pbrcheck(&args)
+    };
+    // twice into one folder: the second replaces the first whole
+    for _ in 0..2 {
+        let (code, _, err) = run(&[]);
+        assert_eq!(code, 0, "{err}");
+    }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(summary["scenes"][0]["pass"], true);
+    assert_eq!(summary["scenes"][0]["size"], serde_json::json!([32, 16]));
+    let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
+    assert!(junit.contains("classname=\"pbrcheck.scene\"") && junit.contains("failures=\"0\""));
+    for f in [
+        "index.html",
+        "gpu.png",
+        "truth.png",
+        "truth.exr",
+        "verdicts.png",
+    ] {
+        assert!(report.join("scenes/area_sphere").join(f).exists(), "{f}");
+    }
+    let index = std::fs::read_to_string(report.join("index.html")).unwrap();
+    assert!(index.contains("scenes/area_sphere/gpu.png"));
+    // the library with the sphere light's luminance wrong, as a user's files: the scene fails,
+    // and junit.xml names the pixel with the command that shows it, --shader flags included
+    let files: Vec<String> = harness::shader::SHIPPED
+        .iter()
+        .map(|(path, text)| {
+            let f = dir.join(Path::new(path).file_name().unwrap());
+            let text = text.replace(
+                "return luminous_power / (4.0 * PI_SQR * radius * radius);",
+                "return luminous_power / (4.0 * PI_SQR * radius);",
+            );
+            std::fs::write(&f, text).unwrap();
+            f.to_str().unwrap().to_string()
+        })
+        .collect();
+    let mut shader = Vec::new();
+    for f in &files {
+        shader.extend(["--shader", f.as_str()]);
+    }
+    let (code, _, err) = run(&shader);
+    assert_eq!(code, 1, "{err}");
+    let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
+    assert!(junit.contains("failures=\"1\""), "{junit}");
+    assert!(
+        junit.contains("pbrcheck render")
+            && junit.contains("--pixel")
+            && junit.contains("--shader"),
+        "{junit}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
 }

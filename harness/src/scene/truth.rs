@@ -1,0 +1,120 @@
+//! The third renderer: for the points the G-buffer sees, the exact integral of the BRDF against
+//! each light, without the real-time terms' approximations. A punctual light has no integral:
+//! its term is the f64 twin. An area light's is a Monte Carlo estimate of ∫ L f(v, l) ⟨n·l⟩ dl
+//! over the directions that see it, by multiple importance sampling of the light and the BRDF
+//! (cpu_ref::truth::lights), seeded per pixel and light, with its standard error. The BRDF is
+//! the one the real-time terms integrate, Lambert plus the GGX lobe (area.rs); lighting is
+//! direct and unoccluded, as theirs is.
+
+use super::area::AreaLight;
+use super::compose::{shade_twin, LightTerm};
+use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion, MIN_PERCEPTUAL_ROUGHNESS};
+use cpu_ref::truth::lights::{reflected_luminance, specular_lobe, BrdfSampling, Strategy};
+use cpu_ref::truth::sampling::frame;
+use wgsl_cpu::Vec3;
+
+/// One pixel's truth: radiance per channel and its standard error.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Estimate {
+    pub radiance: [f64; 3],
+    pub std_error: [f64; 3],
+}
+
+/// The seed of pixel `i`'s estimate of light `k`: one stream each, so that a pixel's truth does
+/// not depend on which others are rendered or in what order.
+fn stream(seed: u64, i: usize, k: usize) -> u64 {
+    seed ^ ((i as u64) << 20 ^ k as u64).wrapping_mul(0x2545_F491_4F6C_DD1D)
+}
+
+/// The truth at pixel `i`, whose `shade_scene` inputs are `x`, from `samples` iterations of
+/// each area light's estimator.
+pub fn truth(terms: &[LightTerm], i: usize, x: &[f32], samples: usize, seed: u64) -> Estimate {
+    let xf: Vec<f64> = x.iter().map(|&v| v as f64).collect();
+    let mut out = Estimate::default();
+    let mut variance = [0.0; 3];
+    for (k, t) in terms.iter().enumerate() {
+        let (value, err) = match t {
+            LightTerm::Area(a) => area(a, &xf, samples, stream(seed, i, k)),
+            punctual => (
+                shade_twin(std::slice::from_ref(punctual), &xf).to_array(),
+                [0.0; 3],
+            ),
+        };
+        for c in 0..3 {
+            out.radiance[c] += value[c];
+            variance[c] += err[c] * err[c];
+        }
+    }
+    out.std_error = variance.map(f64::sqrt);
+    out
+}
+
+/// ∫ L f ⟨n·l⟩ dl of one area light at the pixel with inputs `x` (f64 of the f32 G-buffer):
+/// the value and its standard error per channel.
+fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64; 3]) {
+    let v3 = |i: usize| [x[i], x[i + 1], x[i + 2]];
+    let unit = |a: [f64; 3]| {
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|c| c / l)
+    };
+    let n = unit(v3(0));
+    let (t, b) = frame(Vec3::new(n[0], n[1], n[2]));
+    let basis = [t.to_array(), b.to_array(), n];
+    let local = |d: [f64; 3]| {
+        let dot = |f: [f64; 3]| f[0] * d[0] + f[1] * d[1] + f[2] * d[2];
+        Vec3::new(dot(basis[0]), dot(basis[1]), dot(basis[2]))
+    };
+    let v = local(unit(v3(3)));
+    let base = v3(9);
+    let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
+    let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
+    let alpha = r * r;
+    let dielectric = f0_from_reflectance(reflectance);
+    let [f0r, f0g, f0b] = base.map(|c| dielectric * (1.0 - metallic) + c * metallic);
+    let f0 = Vec3::new(f0r, f0g, f0b);
+    let f90 = f90_micro_occlusion(f0);
+    let diffuse = base.map(|c| (1.0 - metallic) * c / std::f64::consts::PI);
+    let f = |l: Vec3<f64>| {
+        let s = specular_lobe(v, l, f0, f90, alpha);
+        let cos = l.z.max(0.0);
+        [0, 1, 2].map(|c| s[c] + diffuse[c] * cos)
+    };
+    let sampling = BrdfSampling::Ggx {
+        v,
+        a: alpha,
+        diffuse: if metallic < 1.0 { 0.5 } else { 0.0 },
+    };
+    let emitter = a.emitter(v3(6), basis);
+    let e = reflected_luminance(
+        &emitter,
+        a.luminance(),
+        &f,
+        sampling,
+        Strategy::Mis,
+        samples,
+        seed,
+    );
+    let color = a.color.map(|c| c as f64);
+    (
+        [0, 1, 2].map(|c| e.value[c] * color[c]),
+        [0, 1, 2].map(|c| e.std_error[c] * color[c]),
+    )
+}
+
+/// How far the real-time value `gpu` is from the truth, relative to it or to `floor` where
+/// the truth is smaller (the worst channel), and whether the difference is significant: larger
+/// than three standard errors in some channel. Where it is not, the truth cannot say whether
+/// the real-time term is wrong.
+pub fn relative_error(gpu: [f32; 3], t: &Estimate, floor: f64) -> (f64, bool) {
+    let mut worst = 0.0f64;
+    let mut significant = false;
+    for ((&g, &truth), &std_error) in gpu.iter().zip(&t.radiance).zip(&t.std_error) {
+        let d = (g as f64 - truth).abs();
+        if d > 3.0 * std_error {
+            significant = true;
+            let scale = truth.abs().max(floor).max(f64::MIN_POSITIVE);
+            worst = worst.max(d / scale);
+        }
+    }
+    (worst, significant)
+}
