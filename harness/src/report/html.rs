@@ -93,15 +93,25 @@ apart, never as passes).</p>",
             pct(s.stability, s.in_domain),
             s.nonfinite,
             s.indeterminate,
-            fmt_ulp(s.ulp_max),
-            fmt_ulp(s.ulp_median),
-            fmt_width(s.width_max),
-            fmt_width(s.width_median),
+            unbounded(s.ulp_max, fmt_ulp),
+            unbounded(s.ulp_median, fmt_ulp),
+            unbounded(s.width_max, fmt_width),
+            unbounded(s.width_median, fmt_width),
             if s.pass() { "<span class=pass>PASS</span>" } else { "<span class=fail>FAIL</span>" },
             k = escape(&s.kernel),
         ));
     }
     h.push_str("</table>");
+    let infinite = |s: &KernelStats| {
+        [s.ulp_max, s.ulp_median, s.width_max, s.width_median]
+            .iter()
+            .any(|x| x.is_infinite())
+    };
+    if all.iter().any(infinite) {
+        h.push_str("<p>∞ in the ULP and width columns: some case had no finite value or its \
+envelope no bound (the NaN/Inf and indeterminate columns count them); such cases fail a verdict \
+only where they are judged, inside the documented domain.</p>");
+    }
     if !extras.scenes.is_empty() {
         h.push_str(
             "<h2>Scenes</h2><p>Each scene rendered on the GPU, by the CPU reference (every \
@@ -148,21 +158,44 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
             s.budget,
             k = escape(&s.kernel)
         ));
+        let columns = crate::kernel::find(&s.kernel).map(|k| k.param_columns());
+        let args = |a: &[f32]| match &columns {
+            Some(c) if c.len() == a.len() => c
+                .iter()
+                .zip(a)
+                .map(|(n, x)| format!("{} = {}", escape(n), number(*x as f64)))
+                .collect::<Vec<_>>()
+                .join(", "),
+            _ => a.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+        };
         if let Some(w) = &s.worst {
+            let what = if !w.verdict.judged {
+                "outside the documented domain, where WGSL gives this envelope no bound: not \
+                 judged, counted as unjudged"
+                    .to_string()
+            } else if w.verdict.pass() {
+                "every verdict passes".to_string()
+            } else {
+                format!("fails {}", failed_verdicts(&w.verdict))
+            };
             h.push_str(&format!(
-                "<p>Worst case ({}), arguments {:?}: GPU {:?}; envelope {:?}; shader mathematics {:?}; reference {:?}. Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv{flags}</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
-                failed_verdicts(&w.verdict),
-                w.args,
-                w.gpu,
-                w.envelope,
-                w.math,
-                w.reference,
+                "<p><b>Worst case</b> ({what}): {}.</p><table><tr><th class=l></th><th class=l>per \
+                 channel</th></tr><tr><td class=l>GPU</td><td class=l>{}</td></tr>\
+                 <tr><td class=l>envelope</td><td class=l>{}</td></tr>\
+                 <tr><td class=l>shader mathematics</td><td class=l>{}</td></tr>\
+                 <tr><td class=l>reference</td><td class=l>{}</td></tr></table>\
+                 <p>Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv{flags}</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
+                args(&w.args),
+                w.gpu.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+                ranges(&w.envelope),
+                ranges(&w.math),
+                ranges(&w.reference),
                 k = escape(&s.kernel),
                 flags = escape(extras.shader_flags),
             ));
         }
         if !s.failures.is_empty() {
-            h.push_str("<table><tr><th class=l>failing case arguments</th><th class=l>GPU</th><th class=l>envelope</th><th class=l>verdicts</th></tr>");
+            h.push_str("<table><tr><th class=l>failing case</th><th class=l>GPU</th><th class=l>envelope</th><th class=l>verdicts</th></tr>");
             // a case that fails several verdicts is kept once for each: shown once
             let mut shown: Vec<&[f32]> = Vec::new();
             for f in &s.failures {
@@ -171,10 +204,10 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
                 }
                 shown.push(&f.args);
                 h.push_str(&format!(
-                    "<tr><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{:?}</td><td class=l>{}</td></tr>",
-                    f.args,
-                    f.gpu,
-                    f.envelope,
+                    "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>",
+                    args(&f.args),
+                    f.gpu.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+                    ranges(&f.envelope),
                     failed_verdicts(&f.verdict)
                 ));
             }
@@ -358,4 +391,42 @@ must lie within the error bound derived from f32 arithmetic and the adapter's fi
     }
     h.push_str("</table>");
     h
+}
+
+/// A value to six decimals (in exponent form below 10⁻³ and from 10⁵), in words where it is not
+/// a number.
+fn number(x: f64) -> String {
+    if x.is_nan() {
+        "NaN (not a number)".into()
+    } else if x.is_infinite() {
+        if x > 0.0 { "+∞".into() } else { "−∞".into() }
+    } else if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
+        format!("{x:.5e}")
+    } else {
+        format!("{}", (x * 1e6).round() / 1e6)
+    }
+}
+
+/// Per-channel ranges [lo, hi], "no bound" where an end is infinite.
+fn ranges(r: &[(f64, f64)]) -> String {
+    r.iter()
+        .map(|&(lo, hi)| {
+            if lo.is_infinite() || hi.is_infinite() || lo.is_nan() || hi.is_nan() {
+                "no bound".to_string()
+            } else {
+                format!("[{}, {}]", number(lo), number(hi))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
+/// A table cell: the value as `fmt` writes it, or ∞ with what it means.
+fn unbounded(x: f64, fmt: fn(f64) -> String) -> String {
+    if x.is_infinite() {
+        "<span title=\"a case without a finite value or an envelope without a bound\">∞</span>"
+            .into()
+    } else {
+        fmt(x)
+    }
 }
