@@ -38,6 +38,16 @@ fn check_passes_and_writes_a_report() {
     }
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
     assert!(summary.contains("\"adapter\"") && summary.contains("\"pass\": true"));
+    // as docs/summary.schema.json documents it; and the validator sees a summary that is not
+    let json: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    common::schema::assert_valid(&json, "");
+    let mut broken = json.clone();
+    broken.as_object_mut().unwrap().remove("pass");
+    broken["seed"] = "one".into();
+    broken["kernels"][0]["cases"] = (-1).into();
+    let root = common::schema::summary_schema();
+    let found = common::schema::violations(&root, &root, &broken, "");
+    assert_eq!(found.len(), 3, "{found:?}");
     // What the area lights' approximations and image based lighting cost, with their heat maps
     // (IBL: the mirror and the dominant direction for each environment).
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();

@@ -1,6 +1,8 @@
 //! What the integration tests share: one GPU and the shipped program.
 #![allow(dead_code)]
 
+pub mod schema;
+
 use harness::gpu::Gpu;
 use harness::shader::{Program, Source};
 use std::sync::OnceLock;

@@ -276,6 +276,7 @@ fn render_writes_the_images_and_exits_by_the_verdicts() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["pass"], true);
+    common::schema::assert_valid(&summary, "/$defs/scene");
     std::fs::remove_dir_all(&dir).unwrap();
     // one pixel again, as JSON: the centre of the middle sphere
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
@@ -491,6 +492,7 @@ fn check_renders_scenes_into_its_report_and_fails_by_their_pixels() {
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(report.join("summary.json")).unwrap())
             .unwrap();
+    common::schema::assert_valid(&summary, "");
     assert_eq!(summary["scenes"][0]["pass"], true);
     assert_eq!(summary["scenes"][0]["size"], serde_json::json!([32, 16]));
     let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
@@ -528,6 +530,14 @@ fn check_renders_scenes_into_its_report_and_fails_by_their_pixels() {
     assert_eq!(code, 1, "{err}");
     let junit = std::fs::read_to_string(report.join("junit.xml")).unwrap();
     assert!(junit.contains("failures=\"1\""), "{junit}");
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(report.join("summary.json")).unwrap())
+            .unwrap();
+    assert!(!summary["scenes"][0]["failing_pixels"]
+        .as_array()
+        .unwrap()
+        .is_empty());
+    common::schema::assert_valid(&summary, "");
     assert!(
         junit.contains("pbrcheck render")
             && junit.contains("--pixel")

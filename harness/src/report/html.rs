@@ -108,9 +108,11 @@ apart, never as passes).</p>",
             .any(|x| x.is_infinite())
     };
     if all.iter().any(infinite) {
-        h.push_str("<p>∞ in the ULP and width columns: some case had no finite value or its \
+        h.push_str(
+            "<p>∞ in the ULP and width columns: some case had no finite value or its \
 envelope no bound (the NaN/Inf and indeterminate columns count them); such cases fail a verdict \
-only where they are judged, inside the documented domain.</p>");
+only where they are judged, inside the documented domain.</p>",
+        );
     }
     if !extras.scenes.is_empty() {
         h.push_str(
@@ -166,7 +168,11 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
                 .map(|(n, x)| format!("{} = {}", escape(n), number(*x as f64)))
                 .collect::<Vec<_>>()
                 .join(", "),
-            _ => a.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+            _ => a
+                .iter()
+                .map(|x| number(*x as f64))
+                .collect::<Vec<_>>()
+                .join(", "),
         };
         if let Some(w) = &s.worst {
             let what = if !w.verdict.judged {
@@ -399,7 +405,11 @@ fn number(x: f64) -> String {
     if x.is_nan() {
         "NaN (not a number)".into()
     } else if x.is_infinite() {
-        if x > 0.0 { "+∞".into() } else { "−∞".into() }
+        if x > 0.0 {
+            "+∞".into()
+        } else {
+            "−∞".into()
+        }
     } else if x != 0.0 && (x.abs() < 1e-3 || x.abs() >= 1e5) {
         format!("{x:.5e}")
     } else {

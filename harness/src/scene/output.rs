@@ -198,6 +198,7 @@ pub fn summary(
     serde_json::json!({
         "tool": "pbrcheck",
         "version": env!("CARGO_PKG_VERSION"),
+        "format": 1,
         "command": command,
         "scene": scene.path.display().to_string(),
         "size": [r.width, r.height],
