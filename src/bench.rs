@@ -12,6 +12,10 @@ use wgsl_cpu::{Envelope, Interval, Real};
 
 #[derive(clap::Subcommand)]
 pub enum BenchCommand {
+    /// What each renderer of a scene costs: the G-buffer, the GPU's shading, the CPU
+    /// reference's verdicts and the truth, per scene at one size, with the pixels checked per
+    /// second and the peak memory.
+    Scenes(crate::bench_scenes::ScenesArgs),
     /// Cases per second for brdf_standard: (a) one dispatch per case, (b) GPU kernel only with
     /// resident buffers, (c) the CPU side of the verdicts, (d) end to end.
     Throughput {
@@ -173,6 +177,7 @@ pub fn run(c: BenchCommand) -> Result<u8, Error> {
             report,
             &gpu,
         ),
+        BenchCommand::Scenes(a) => crate::bench_scenes::run(a),
     }
 }
 

@@ -4,6 +4,7 @@
 #[macro_use]
 mod stdout;
 mod bench;
+mod bench_scenes;
 mod cli_bake;
 mod cli_check;
 mod cli_eval;

@@ -546,3 +546,30 @@ fn check_renders_scenes_into_its_report_and_fails_by_their_pixels() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn bench_scenes_measures_each_renderer() {
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/area_sphere.toml");
+    let (code, out, err) = common::pbrcheck(&[
+        "bench",
+        "scenes",
+        scene,
+        "--size",
+        "24",
+        "12",
+        "--samples",
+        "2",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let row = &j["scenes"][0];
+    assert_eq!(row["size"], serde_json::json!([24, 12]));
+    assert!(row["pixels"].as_u64().unwrap() > 0, "{row}");
+    for k in ["gbuffer_ms", "gpu_shade_ms", "reference_ms", "truth_ms"] {
+        assert!(row[k].as_f64().unwrap() > 0.0, "{k}: {row}");
+    }
+    assert!(row["checked_pixels_per_s"].as_f64().unwrap() > 0.0);
+    let (code, _, _) = common::pbrcheck(&["bench", "scenes", scene, "--size", "0", "12"]);
+    assert_eq!(code, 2);
+}

@@ -11,4 +11,4 @@ pub mod truth;
 pub mod viewer;
 
 pub use file::Scene;
-pub use render::{compose, render, Composed, PixelCounts, SceneRender};
+pub use render::{compose, render, Composed, PixelCounts, SceneRender, Timings};

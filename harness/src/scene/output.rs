@@ -208,6 +208,8 @@ pub fn summary(
         "stable": r.stable(),
         "pixels": r.counts(),
         "truth": truth_summary(r),
+        // wall times, the one field that differs between two runs of the same scene
+        "timings": r.timings,
         "failing_pixels": failing,
     })
 }

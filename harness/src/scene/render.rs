@@ -59,8 +59,20 @@ pub struct SceneRender {
     pub wgsl: String,
     /// The ground truth's iterations per area light and pixel.
     pub samples: usize,
+    /// How long each renderer took.
+    pub timings: Timings,
     /// Per pixel, top row first; `None` where no object is seen (radiance 0 on both sides).
     pub pixels: Vec<Option<Pixel>>,
+}
+
+/// Wall times of a render, in seconds: the G-buffer (draw and read back), the GPU's shading
+/// (upload, dispatch, read back), the CPU reference's verdicts, and the truth.
+#[derive(Clone, Copy, Debug, Default, serde::Serialize)]
+pub struct Timings {
+    pub gbuffer_s: f64,
+    pub shade_s: f64,
+    pub reference_s: f64,
+    pub truth_s: f64,
 }
 
 /// Counts of the verdicts over the pixels that see an object.
@@ -233,20 +245,23 @@ pub fn render(
         .map(|(k, _)| composed(&cone_name(k)))
         .collect::<Result<Vec<_>, _>>()?;
     progress("G-buffer");
+    let clock = std::time::Instant::now();
     let g = rasterize(gpu, scene)?;
+    let gbuffer_s = clock.elapsed().as_secs_f64();
     let cases = inputs(scene, &g);
     let args: Vec<f32> = cases.iter().flat_map(|(_, x)| x.iter().copied()).collect();
     let n = cases.len();
     progress("shading on the GPU");
     let (kernel, wgsl) = compile_wrapper(&program, &reflected, SHADE, gpu)?;
+    let clock = std::time::Instant::now();
     let out = if n == 0 {
         vec![]
     } else {
         gpu.run(&kernel, &args, n)
     };
-    progress(&format!(
-        "the CPU reference and the truth ({samples} samples per area light)"
-    ));
+    let shade_s = clock.elapsed().as_secs_f64();
+    progress("the CPU reference");
+    let clock = std::time::Instant::now();
     let judged: Vec<Result<Vec<Pixel>, Error>> = cases
         .par_chunks(CPU_CHUNK)
         .enumerate()
@@ -307,7 +322,7 @@ pub fn render(
                         envelope: [0, 1, 2].map(|c| (e[c].lo, e[c].hi)),
                         reference: rv,
                         verdict,
-                        truth: truth(&terms, *i, x, samples, TRUTH_SEED),
+                        truth: Estimate::default(),
                         white,
                     }
                 })
@@ -321,7 +336,22 @@ pub fn render(
             pixels[i] = Some(p);
         }
     }
+    let reference_s = clock.elapsed().as_secs_f64();
+    progress(&format!("the truth ({samples} samples per area light)"));
+    let clock = std::time::Instant::now();
+    pixels.par_iter_mut().enumerate().for_each(|(i, p)| {
+        if let Some(p) = p {
+            p.truth = truth(&terms, i, &p.inputs, samples, TRUTH_SEED);
+        }
+    });
+    let timings = Timings {
+        gbuffer_s,
+        shade_s,
+        reference_s,
+        truth_s: clock.elapsed().as_secs_f64(),
+    };
     Ok(SceneRender {
+        timings,
         width: g.width,
         height: g.height,
         effects: effects(&terms),
