@@ -444,6 +444,24 @@ fn render_emits_the_composed_module_and_refuses_bad_sizes() {
     let module = std::fs::read_to_string(&file).unwrap();
     assert!(module.contains("fn shade_scene(") && module.contains("fn tube_light_specular("));
     assert!(!module.contains("fn sphere_light_specular(") && !module.contains("fn point_light("));
+    // a user's files without the light kernels the scene needs: named, exit 2
+    let brdf_only = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/examples/user-shader/shaders/brdf.wgsl"
+    );
+    let (code, _, err) = common::pbrcheck(&[
+        "render",
+        scene,
+        "--shader",
+        brdf_only,
+        "--emit-wgsl",
+        "x.wgsl",
+    ]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("its lights need tube_light_illuminance"),
+        "{err}"
+    );
     let never = dir.join("never");
     for bad in [
         &["--size", "0", "10"][..],

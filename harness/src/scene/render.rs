@@ -180,6 +180,27 @@ pub struct Composed {
 /// function they do not reach blanked.
 pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
     let terms = light_terms(scene);
+    // what shade_scene calls, asked of the library first: a user's files that lack a function
+    // hear which, not an error in generated text
+    let lib = Program::compile(library.clone())?;
+    let mut needed = effects(&terms);
+    if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
+        needed.extend(["f0_from_reflectance", "f90_micro_occlusion", "Fd_Lambert"]);
+    }
+    let missing: Vec<&str> = needed
+        .into_iter()
+        .filter(|f| lib.function(f).is_none())
+        .collect();
+    if !missing.is_empty() {
+        let files: Vec<String> = library.files().map(|f| f.display().to_string()).collect();
+        return Err(Error::input(format!(
+            "{}: its lights need {}, which {} do not define (the shipped library's shaders/ \
+             does: add the files that define them, or leave out --shader to use it)",
+            scene.path.display(),
+            missing.join(", "),
+            files.join(", ")
+        )));
+    }
     let mut source = library.clone();
     source.push(
         format!("{} (composed)", scene.path.display()),
