@@ -180,3 +180,41 @@ fn the_disk_highlight_is_unstable_in_a_general_frame_only() {
         worst.0, worst.1
     );
 }
+
+#[test]
+fn every_area_light_by_monte_carlo_passes_and_composes_its_grid() {
+    // method = "monte_carlo": area_sampling.wgsl's 8 × 8 grid for the diffuse lobe, on the GPU
+    // and in the twin; every shape's scene passes conformance and correctness, and its grid
+    // estimate differs from the Frostbite form of the same light (a different function is
+    // composed, so the two renders are not the same image)
+    for shape in ["sphere", "disk", "rectangle", "tube"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("scenes")
+            .join(format!("area_{shape}.toml"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        let mc = Scene::parse(&path, &format!("{text}method = \"monte_carlo\"\n")).unwrap();
+        let mc = at_size(mc, 48, 24);
+        let r = render(common::gpu(), &Source::shipped(), &mc, 1, &|_| {}).unwrap();
+        assert!(r.passed(), "{shape}: {:?}", r.counts());
+        assert!(
+            r.effects.iter().any(|e| e.ends_with("_illuminance_mc")),
+            "{shape}: {:?}",
+            r.effects
+        );
+        let fb = render(
+            common::gpu(),
+            &Source::shipped(),
+            &at_size(shipped_scene(&format!("area_{shape}.toml")), 48, 24),
+            1,
+            &|_| {},
+        )
+        .unwrap();
+        let differ = r
+            .pixels
+            .iter()
+            .zip(&fb.pixels)
+            .filter(|(a, b)| matches!((a, b), (Some(a), Some(b)) if a.gpu != b.gpu))
+            .count();
+        assert!(differ > 0, "{shape}");
+    }
+}
