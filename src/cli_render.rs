@@ -9,7 +9,8 @@ use std::path::PathBuf;
 #[derive(clap::Args)]
 pub struct RenderArgs {
     /// The scene: a TOML file with a [camera], [[material]]s, [[sphere]]s, [[plane]]s,
-    /// [[sweep]]s (a row of spheres over roughness, metallic or reflectance) and [[light]]s
+    /// [[disk]]s, [[rectangle]]s, [[box]]es, [[sweep]]s (a row of spheres over roughness,
+    /// metallic or reflectance) and [[light]]s
     /// (point, spot and directional in lumens and lux; sphere, disk, rectangle and tube in
     /// lumens, each with a method, "frostbite" or "monte_carlo"). scenes/ has examples.
     #[arg(value_name = "SCENE.toml")]

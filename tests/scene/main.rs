@@ -41,10 +41,12 @@ fn roughness_scene() -> Scene {
     .unwrap()
 }
 
-/// The nearest hit of the pixel (x, y)'s ray in f64, and by how much the ray clears the nearest
-/// silhouette (its distance from a sphere's edge over the radius, or from a plane's horizon
-/// over the distance): None where it sees nothing.
-fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
+/// The nearest hit of the pixel (x, y)'s ray in f64, with how far the GPU's f32 cast of it may
+/// be from it (`Hit::bound`), and by how much the ray clears the nearest silhouette (its
+/// distance from a sphere's edge over the radius, from a face's edge over its size, or the
+/// cosine of a plane's horizon): None where it sees nothing.
+fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<(f64, f64)>, f64) {
+    const U: f64 = 1.0 / (1u64 << 24) as f64;
     let c = &scene.camera;
     let f64v = |a: [f32; 3]| a.map(|v| v as f64);
     let sub = |a: [f64; 3], b: [f64; 3]| [a[0] - b[0], a[1] - b[1], a[2] - b[2]];
@@ -60,6 +62,10 @@ fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
             a[0] * b[1] - a[1] * b[0],
         ]
     };
+    // a plane's hit: the f32 ray direction is off by at most a few 2⁻²⁴ radians (a normalize of
+    // three scaled unit vectors), which moves the hit along the ray by t · 4 · 2⁻²⁴ / |cos|, and
+    // the hit point's rounding adds 2⁻²⁴ t; four times that
+    let plane_bound = |t: f64, cos: f64| U * t * (4.0 + 16.0 / cos.abs());
     let eye = f64v(c.position);
     let forward = norm(sub(f64v(c.target), eye));
     let right = norm(cross(forward, f64v(c.up)));
@@ -69,7 +75,7 @@ fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
     let nx = 2.0 * (x as f64 + 0.5) / c.size[0] as f64 - 1.0;
     let ny = 1.0 - 2.0 * (y as f64 + 0.5) / c.size[1] as f64;
     let d = norm([0, 1, 2].map(|i| forward[i] + nx * t * aspect * right[i] + ny * t * up[i]));
-    let mut best: Option<f64> = None;
+    let mut best: Option<(f64, f64)> = None;
     let mut clearance = f64::INFINITY;
     for s in &scene.spheres {
         let oc = sub(eye, f64v(s.center));
@@ -80,8 +86,12 @@ fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
         let disc = b * b - (dot(oc, oc) - r * r);
         if disc >= 0.0 {
             let hit = -b - disc.sqrt();
-            if hit > 0.0 && best.is_none_or(|t| hit < t) {
-                best = Some(hit);
+            // the GPU's t = −b − √(b² − (|oc|² − r²)) in f32, |oc| ≈ t: b carries ≈ 7u t (its
+            // dot product and the ray direction's 4u), the discriminant ≈ 20u t², its root that
+            // over 2√disc; four times the sum
+            let bound = U * (32.0 * hit + 40.0 * hit * hit / disc.sqrt().max(1e-12));
+            if hit > 0.0 && best.is_none_or(|(t, _)| hit < t) {
+                best = Some((hit, bound));
             }
         }
     }
@@ -90,25 +100,72 @@ fn ray_cast(scene: &Scene, x: usize, y: usize) -> (Option<f64>, f64) {
         let denom = dot(d, n);
         clearance = clearance.min(denom.abs());
         let hit = dot(sub(f64v(p.point), eye), n) / denom;
-        if hit > 0.0 && hit.is_finite() && best.is_none_or(|t| hit < t) {
-            best = Some(hit);
+        if hit > 0.0 && hit.is_finite() && best.is_none_or(|(t, _)| hit < t) {
+            best = Some((hit, plane_bound(hit, denom)));
+        }
+    }
+    // a face of the plane through c with normal n, inside where `inside(q)` (q relative to c)
+    // says by how much (its distance to the edge over the face's size; negative outside)
+    let mut face = |c: [f64; 3], n: [f64; 3], inside: &dyn Fn([f64; 3]) -> f64| {
+        let denom = dot(d, n);
+        let hit = dot(sub(c, eye), n) / denom;
+        if !(hit > 0.0 && hit.is_finite()) {
+            return;
+        }
+        let q = sub([0, 1, 2].map(|i| eye[i] + hit * d[i]), c);
+        let margin = inside(q);
+        clearance = clearance.min(margin.abs()).min(denom.abs());
+        if margin > 0.0 && best.is_none_or(|(t, _)| hit < t) {
+            best = Some((hit, plane_bound(hit, denom)));
+        }
+    };
+    for k in &scene.disks {
+        let r = k.radius as f64;
+        face(f64v(k.center), f64v(k.normal), &|q| {
+            (r - dot(q, q).sqrt()) / r
+        });
+    }
+    for k in &scene.rectangles {
+        let (x, y) = (f64v(k.right), f64v(k.up));
+        let (hw, hh) = (0.5 * k.size[0] as f64, 0.5 * k.size[1] as f64);
+        let inside = |q: [f64; 3]| ((hw - dot(q, x).abs()) / hw).min((hh - dot(q, y).abs()) / hh);
+        face(f64v(k.center), norm(cross(x, y)), &inside);
+    }
+    for b in &scene.boxes {
+        // its six faces, each a rectangle
+        let h = b.size.map(|v| 0.5 * v as f64);
+        for axis in 0..3 {
+            for side in [-1.0, 1.0] {
+                let mut n = [0.0; 3];
+                n[axis] = side;
+                let mut c = f64v(b.center);
+                c[axis] += side * h[axis];
+                let (u, v) = ((axis + 1) % 3, (axis + 2) % 3);
+                face(c, n, &|q| {
+                    ((h[u] - q[u].abs()) / h[u]).min((h[v] - q[v].abs()) / h[v])
+                });
+            }
         }
     }
     (best, clearance)
 }
 
 #[test]
-fn the_shipped_scene_renders_and_every_pixel_passes() {
-    let scene = roughness_scene();
-    let r = render(common::gpu(), &Source::shipped(), &scene, SAMPLES, &|_| {}).unwrap();
+fn the_shipped_scenes_g_buffer_is_what_a_ray_caster_sees() {
+    for scene in [roughness_scene(), shipped_scene("objects.toml")] {
+        g_buffer_is_what_a_ray_caster_sees(scene);
+    }
+}
+
+fn g_buffer_is_what_a_ray_caster_sees(scene: Scene) {
+    let r = render(common::gpu(), &Source::shipped(), &scene, 1, &|_| {}).unwrap();
     let c = r.counts();
     assert!(r.passed() && r.stable(), "{c:?}");
-    assert_eq!(r.effects, ["directional_light", "point_light"]);
     // Which pixels see an object, and how far away, as an f64 ray caster finds them. The GPU
     // casts in f32: its ray direction is off by a few 1e-7 radians, which moves a hit by
-    // under 1e-5 of the radius at these distances (under 8 m), so a pixel whose ray clears
-    // every silhouette by more than 1e-3 (of the radius, or in the cosine of a plane's
-    // horizon) must agree; the rest are the edges.
+    // under 1e-5 of the size at these distances (under 8 m), so a pixel whose ray clears
+    // every silhouette by more than 1e-3 (of the size, or in the cosine of a plane's horizon)
+    // must agree; the rest are the edges.
     let mut edges = 0;
     for y in 0..r.height {
         for x in 0..r.width {
@@ -120,20 +177,18 @@ fn the_shipped_scene_renders_and_every_pixel_passes() {
             }
             match (hit, got) {
                 (None, None) => {}
-                (Some(t), Some(p)) => {
-                    // the hit point's distance from the eye: the f32 ray direction is off by
-                    // at most a few 2⁻²⁴ radians (a normalize of three scaled unit vectors),
-                    // which moves the hit along the ray by t · 4 · 2⁻²⁴ / clearance (the
-                    // grazing cosine of a plane, or the edge distance of a sphere), and the
-                    // hit point's rounding adds 2⁻²⁴ t; four times that
+                (Some((t, bound)), Some(p)) => {
+                    // the hit point's distance from the eye, within the f32 cast's bound
                     let e = scene.camera.position.map(|v| v as f64);
                     let q = [p.inputs[6], p.inputs[7], p.inputs[8]];
                     let dist = (0..3)
                         .map(|i| (q[i] as f64 - e[i]).powi(2))
                         .sum::<f64>()
                         .sqrt();
-                    let bound = t * (4.0 + 16.0 / clearance) / (1u64 << 24) as f64;
-                    assert!((dist - t).abs() <= bound, "({x}, {y}): {dist} vs {t}");
+                    assert!(
+                        (dist - t).abs() <= bound,
+                        "({x}, {y}): {dist} vs {t} ± {bound}"
+                    );
                 }
                 (a, b) => panic!(
                     "({x}, {y}): the ray caster sees {a:?}, the G-buffer {:?}",
@@ -590,4 +645,28 @@ fn bench_scenes_measures_each_renderer() {
     assert!(row["checked_pixels_per_s"].as_f64().unwrap() > 0.0);
     let (code, _, _) = common::pbrcheck(&["bench", "scenes", scene, "--size", "0", "12"]);
     assert_eq!(code, 2);
+}
+
+#[test]
+fn objects_with_errors_name_their_line_and_column() {
+    let base = "[camera]\nposition = [0.0, 1.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\nsize = [8, 8]\n\n\
+                [[material]]\nname = \"m\"\nbase_color = [0.5, 0.5, 0.5]\nroughness = 0.5\n\n";
+    for (object, what) in [
+        ("[[box]]\ncenter = [0.0, 0.0, 0.0]\nsize = [1.0, 0.0, 1.0]\nmaterial = \"m\"", "box:"),
+        (
+            "[[disk]]\ncenter = [0.0, 0.0, 0.0]\nnormal = [0.0, 0.0, 0.0]\nradius = 1.0\nmaterial = \"m\"",
+            "disk:",
+        ),
+        (
+            "[[rectangle]]\ncenter = [0.0, 0.0, 0.0]\nright = [1.0, 0.0, 0.0]\nup = [1.0, 0.0, 0.0]\n\
+             size = [1.0, 1.0]\nmaterial = \"m\"",
+            "rectangle:",
+        ),
+        ("[[box]]\ncenter = [0.0, 0.0, 0.0]\nsize = [1.0, 1.0, 1.0]\nmaterial = \"n\"", "no material"),
+    ] {
+        let e = Scene::parse(Path::new("bad.toml"), &format!("{base}{object}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("bad.toml:11:1:") && e.contains(what), "{e}");
+    }
 }

@@ -15,6 +15,9 @@ pub struct Scene {
     pub materials: Vec<Material>,
     pub spheres: Vec<Sphere>,
     pub planes: Vec<Plane>,
+    pub disks: Vec<Disk>,
+    pub rectangles: Vec<Rectangle>,
+    pub boxes: Vec<Cuboid>,
     pub lights: Vec<Light>,
 }
 
@@ -77,6 +80,37 @@ pub struct Sphere {
 pub struct Plane {
     pub point: [f32; 3],
     pub normal: [f32; 3],
+    pub material: String,
+}
+
+/// A one-sided disk: a plane's `normal` side within `radius` of `center`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Disk {
+    pub center: [f32; 3],
+    pub normal: [f32; 3],
+    pub radius: f32,
+    pub material: String,
+}
+
+/// A one-sided rectangle: `size` = [width along `right`, height along `up`], facing right × up
+/// (up is made perpendicular to right).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Rectangle {
+    pub center: [f32; 3],
+    pub right: [f32; 3],
+    pub up: [f32; 3],
+    pub size: [f32; 2],
+    pub material: String,
+}
+
+/// An axis-aligned box: `size` its extents along x, y and z.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Cuboid {
+    pub center: [f32; 3],
+    pub size: [f32; 3],
     pub material: String,
 }
 
@@ -187,6 +221,12 @@ struct SceneFile {
     #[serde(default)]
     plane: Vec<Spanned<Plane>>,
     #[serde(default)]
+    disk: Vec<Spanned<Disk>>,
+    #[serde(default)]
+    rectangle: Vec<Spanned<Rectangle>>,
+    #[serde(default, rename = "box")]
+    cuboid: Vec<Spanned<Cuboid>>,
+    #[serde(default)]
     light: Vec<Spanned<Light>>,
     #[serde(default)]
     sweep: Vec<Spanned<Sweep>>,
@@ -292,6 +332,56 @@ impl Scene {
                 normal: normalize(p.normal),
                 ..p.clone()
             });
+        }
+        let mut disks = Vec::new();
+        for d in &file.disk {
+            let s = d.span().start;
+            let d = d.get_ref();
+            material(&d.material, s)?;
+            if !(finite(d.center) && is_direction(d.normal) && size(d.radius)) {
+                return Err(fail(
+                    s,
+                    "disk: a finite center, a nonzero normal and a positive radius".into(),
+                ));
+            }
+            disks.push(Disk {
+                normal: normalize(d.normal),
+                ..d.clone()
+            });
+        }
+        let mut rectangles = Vec::new();
+        for r in &file.rectangle {
+            let s = r.span().start;
+            let r = r.get_ref();
+            material(&r.material, s)?;
+            if !(finite(r.center)
+                && is_direction(r.right)
+                && is_direction(cross(r.right, r.up))
+                && r.size.iter().all(|&x| size(x)))
+            {
+                return Err(fail(
+                    s,
+                    "rectangle: a finite center, right and up nonzero and not along each \
+                     other, a positive size"
+                        .into(),
+                ));
+            }
+            let right = normalize(r.right);
+            rectangles.push(Rectangle {
+                right,
+                up: normalize(cross(cross(right, r.up), right)),
+                ..r.clone()
+            });
+        }
+        let mut boxes = Vec::new();
+        for b in &file.cuboid {
+            let s = b.span().start;
+            let b = b.get_ref();
+            material(&b.material, s)?;
+            if !(finite(b.center) && b.size.iter().all(|&x| size(x))) {
+                return Err(fail(s, "box: a finite center and a positive size".into()));
+            }
+            boxes.push(b.clone());
         }
         let mut swept = Vec::new();
         for sw in &file.sweep {
@@ -439,8 +529,16 @@ impl Scene {
             }
             lights.push(light);
         }
-        if spheres.is_empty() && planes.is_empty() {
-            return Err(fail(0, "the scene has no sphere, plane or sweep".into()));
+        if spheres.is_empty()
+            && planes.is_empty()
+            && disks.is_empty()
+            && rectangles.is_empty()
+            && boxes.is_empty()
+        {
+            return Err(fail(
+                0,
+                "the scene has no object: no sphere, plane, disk, rectangle, box or sweep".into(),
+            ));
         }
         Ok(Scene {
             path: path.to_path_buf(),
@@ -448,6 +546,9 @@ impl Scene {
             materials,
             spheres,
             planes,
+            disks,
+            rectangles,
+            boxes,
             lights,
         })
     }

@@ -1,7 +1,7 @@
-// pbrcheck's G-buffer pass: each object is rasterized (a sphere as its bounding cube, a plane as
-// a full-screen triangle) and ray cast in the fragment stage, so that a sphere is exact, not a
-// tessellation; the depth test keeps the nearest hit. Per pixel: the hit point, the normal and
-// the material, and the view vector.
+// pbrcheck's G-buffer pass: each object is rasterized (a plane as a full-screen triangle, every
+// other object as the cube that bounds its bounding sphere) and ray cast in the fragment stage,
+// so that a sphere is exact, not a tessellation; the depth test keeps the nearest hit. Per
+// pixel: the hit point, the normal and the material, and the view vector.
 
 struct Camera {
     eye: vec4<f32>,
@@ -13,12 +13,16 @@ struct Camera {
     size: vec4<f32>,
 }
 
-// a: (center, radius) of a sphere or (point, 0) of a plane; b: (normal, kind) with kind 0 for a
-// sphere and 1 for a plane; c.x: the material's index
+// a: (centre, bounding radius), or (point, 0) of a plane; b: (normal, kind), kind 0 a sphere,
+// 1 a plane, 2 a disk, 3 a rectangle, 4 a box; c: (material's index, half sizes: a disk's
+// radius, a rectangle's half width and height, a box's half extents along right, up, normal);
+// d, e: (right, 0), (up, 0) of a rectangle or a box
 struct Object {
     a: vec4<f32>,
     b: vec4<f32>,
     c: vec4<f32>,
+    d: vec4<f32>,
+    e: vec4<f32>,
 }
 
 @group(0) @binding(0) var<uniform> camera: Camera;
@@ -52,7 +56,7 @@ fn vs(@builtin(vertex_index) k: u32, @builtin(instance_index) o: u32) -> Varying
         out.position = select(vec4<f32>(xy, 0.5, 1.0), vec4<f32>(0.0, 0.0, 0.5, 1.0), k >= 3u);
         return out;
     }
-    // a little larger than the sphere's bounding cube, so that no edge pixel is lost
+    // a little larger than the bounding sphere's cube, so that no edge pixel is lost
     let q = object.a.xyz + corner(CUBE[k]) * object.a.w * 1.01;
     let rel = q - camera.eye.xyz;
     let z = dot(rel, camera.forward.xyz);
@@ -77,10 +81,39 @@ fn fs(in: Varying) -> GBuffer {
     let eye = camera.eye.xyz;
     var t = -1.0;
     var n = vec3<f32>(0.0);
-    if (object.b.w == 1.0) {
+    let kind = object.b.w;
+    if (kind == 1.0 || kind == 2.0 || kind == 3.0) {
         let denom = dot(d, object.b.xyz);
         t = dot(object.a.xyz - eye, object.b.xyz) / denom;
         n = object.b.xyz;
+        let q = eye + t * d - object.a.xyz;
+        if (kind == 2.0 && dot(q, q) > object.c.y * object.c.y) {
+            discard;
+        }
+        if (kind == 3.0 && (abs(dot(q, object.d.xyz)) > object.c.y || abs(dot(q, object.e.xyz)) > object.c.z)) {
+            discard;
+        }
+    } else if (kind == 4.0) {
+        // the slabs of the box's three axes, in its own frame
+        let axes = mat3x3<f32>(object.d.xyz, object.e.xyz, object.b.xyz);
+        let o = (eye - object.a.xyz) * axes;
+        let raw = d * axes;
+        let dl = select(raw, vec3<f32>(1e-30), abs(raw) < vec3<f32>(1e-30));
+        let t1 = (-object.c.yzw - o) / dl;
+        let t2 = (object.c.yzw - o) / dl;
+        let near = min(t1, t2);
+        let far = max(t1, t2);
+        let t_in = max(max(near.x, near.y), near.z);
+        let t_out = min(min(far.x, far.y), far.z);
+        if (t_out < max(t_in, 0.0)) {
+            discard;
+        }
+        t = select(t_out, t_in, t_in > 0.0);
+        // the face hit: the axis whose slab the ray entered (or left) last
+        let at = select(far, near, vec3<bool>(t_in > 0.0));
+        let face = vec3<f32>(select(0.0, 1.0, at.x == t), select(0.0, 1.0, at.y == t && at.x != t), select(0.0, 1.0, at.z == t && at.x != t && at.y != t));
+        let s = select(vec3<f32>(1.0), vec3<f32>(-1.0), (d * axes) > vec3<f32>(0.0));
+        n = axes * (face * select(s, -s, vec3<bool>(t_in <= 0.0)));
     } else {
         let oc = eye - object.a.xyz;
         let b = dot(oc, d);

@@ -56,6 +56,72 @@ pub fn camera_uniform(scene: &Scene) -> [f32; 20] {
 
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
+/// gbuffer.wgsl's `Object`: five vec4s.
+const OBJECT_FLOATS: usize = 20;
+
+/// The scene's objects as gbuffer.wgsl's `Object`s: a = (centre or point, bounding radius),
+/// b = (normal, kind), c = (material, half sizes), d = (right, 0), e = (up, 0); kind 0 a sphere,
+/// 1 a plane, 2 a disk, 3 a rectangle, 4 a box (its axes right, up and normal).
+fn objects(scene: &Scene) -> Vec<f32> {
+    let mut out: Vec<f32> = Vec::new();
+    let mut push = |a: [f32; 3],
+                    r: f32,
+                    n: [f32; 3],
+                    kind: f32,
+                    m: &str,
+                    h: [f32; 3],
+                    x: [f32; 3],
+                    y: [f32; 3]| {
+        let m = scene.material_index(m) as f32;
+        out.extend([
+            a[0], a[1], a[2], r, n[0], n[1], n[2], kind, m, h[0], h[1], h[2],
+        ]);
+        out.extend([x[0], x[1], x[2], 0.0, y[0], y[1], y[2], 0.0]);
+    };
+    let zero = [0.0; 3];
+    for s in &scene.spheres {
+        push(s.center, s.radius, zero, 0.0, &s.material, zero, zero, zero);
+    }
+    for p in &scene.planes {
+        push(p.point, 0.0, p.normal, 1.0, &p.material, zero, zero, zero);
+    }
+    for d in &scene.disks {
+        let h = [d.radius, 0.0, 0.0];
+        push(
+            d.center,
+            d.radius,
+            d.normal,
+            2.0,
+            &d.material,
+            h,
+            zero,
+            zero,
+        );
+    }
+    for r in &scene.rectangles {
+        let (hw, hh) = (0.5 * r.size[0], 0.5 * r.size[1]);
+        let n = normalize(cross(r.right, r.up));
+        let h = [hw, hh, 0.0];
+        push(
+            r.center,
+            hw.hypot(hh),
+            n,
+            3.0,
+            &r.material,
+            h,
+            r.right,
+            r.up,
+        );
+    }
+    for b in &scene.boxes {
+        let h = b.size.map(|x| 0.5 * x);
+        let bound = (h[0] * h[0] + h[1] * h[1] + h[2] * h[2]).sqrt();
+        let (x, y, z) = ([1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]);
+        push(b.center, bound, z, 4.0, &b.material, h, x, y);
+    }
+    out
+}
+
 /// Rasterize `scene` into its G-buffer on `gpu`.
 pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
     use wgpu::util::DeviceExt;
@@ -67,18 +133,8 @@ pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
             scene.path.display()
         )));
     }
-    let mut objects: Vec<f32> = Vec::new();
-    for s in &scene.spheres {
-        let m = scene.material_index(&s.material) as f32;
-        let [x, y, z] = s.center;
-        objects.extend([x, y, z, s.radius, 0.0, 0.0, 0.0, 0.0, m, 0.0, 0.0, 0.0]);
-    }
-    for p in &scene.planes {
-        let m = scene.material_index(&p.material) as f32;
-        let ([x, y, z], [nx, ny, nz]) = (p.point, p.normal);
-        objects.extend([x, y, z, 0.0, nx, ny, nz, 1.0, m, 0.0, 0.0, 0.0]);
-    }
-    let count = (objects.len() / 12) as u32;
+    let objects = objects(scene);
+    let count = (objects.len() / OBJECT_FLOATS) as u32;
     let device = &gpu.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("pbrcheck G-buffer"),
