@@ -95,7 +95,8 @@ fn a_users_wrong_shader_fails_the_check_with_exit_1() {
         index.contains(&format!("--input worst-D_GGX.csv --shader {wgsl}")),
         "{index}"
     );
-    let rows: Vec<&str> = index.split("<tr><td class=l>[").skip(1).collect();
+    // the failing cases' rows, each naming the kernel's parameters
+    let rows: Vec<&str> = index.split("<tr><td class=l>NoH = ").skip(1).collect();
     let mut unique = rows.clone();
     unique.sort();
     unique.dedup();
