@@ -450,12 +450,15 @@ fn entry(sc: &Scene, r: &SceneRender, folder: &str, command: &str, flags: &str) 
     let c = r.counts();
     let t = scene::output::truth_summary(r);
     let line = format!(
-        "{} × {}; effects {}; {} pixels: conformance {} failing, correctness {}, stability {} \
-         of {} judged; against the truth ({} samples), mean relative error {:.2e} where it is \
-         beyond the truth's noise ({} pixels)",
+        "{} × {}; effects {} (G-buffer {:.0} ms, their shading on the GPU {:.0} ms); {} pixels: \
+         conformance {} failing, correctness {}, stability {} of {} judged; against the truth \
+         ({} samples), mean relative error {:.2e} where it is beyond the truth's noise ({} \
+         pixels)",
         r.width,
         r.height,
         r.effects.join(", "),
+        1e3 * r.timings.gbuffer_s,
+        1e3 * r.timings.shade_s,
         c.pixels,
         c.conformance_failures,
         c.correctness_failures,
