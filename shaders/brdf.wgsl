@@ -63,6 +63,16 @@ fn Fd_Burley(NoV: f32, NoL: f32, LoH: f32, perceptual_roughness: f32) -> f32 {
     return light_scatter * view_scatter * energy_factor * INV_PI;
 }
 
+// Burley's diffuse as Disney published it (Burley 2012, section 5.3), for albedo 1: the
+// retro-reflection F_D90 = 0.5 + 2 r <l.h>^2 and no renormalization, so that rough surfaces reflect
+// more than they receive (what Frostbite's listing 1 corrects). Scatter terms as in Fd_Burley.
+fn Fd_Disney(NoV: f32, NoL: f32, LoH: f32, perceptual_roughness: f32) -> f32 {
+    let fd90 = 0.5 + 2.0 * LoH * LoH * perceptual_roughness;
+    let light_scatter = one_minus_pow5_complement(NoL) + fd90 * pow5(1.0 - NoL);
+    let view_scatter = one_minus_pow5_complement(NoV) + fd90 * pow5(1.0 - NoV);
+    return light_scatter * view_scatter * INV_PI;
+}
+
 // Dielectric f0 from Frostbite's reflectance parameter: 0.5 gives f0 = 0.04 (Frostbite 3.2.1).
 fn f0_from_reflectance(reflectance: f32) -> f32 {
     return 0.16 * reflectance * reflectance;

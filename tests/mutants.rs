@@ -205,3 +205,16 @@ fn prefiltered_radiance_fetched_at_the_lod_of_alpha_fails() {
     );
     assert_incorrect(&s, "LD at lod α (levels − 1)");
 }
+
+#[test]
+fn disneys_retro_reflection_at_half_strength_fails() {
+    // F_D90 = 0.5 + r ⟨l·h⟩² instead of 0.5 + 2 r ⟨l·h⟩²
+    let s = run_mutant(
+        "brdf.wgsl",
+        "let fd90 = 0.5 + 2.0 * LoH * LoH * perceptual_roughness;",
+        "let fd90 = 0.5 + LoH * LoH * perceptual_roughness;",
+        "Fd_Disney",
+    );
+    assert_incorrect(&s, "Fd_Disney with half its retro-reflection");
+    assert_eq!(s.conformance, s.judged());
+}

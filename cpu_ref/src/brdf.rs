@@ -70,6 +70,14 @@ pub fn Fd_Burley<R: Real>(NoV: R, NoL: R, LoH: R, perceptual_roughness: R) -> R 
     s(NoL) * s(NoV) * energy_factor / R::c(PI)
 }
 
+/// Burley's diffuse as Disney published it (Burley 2012, §5.3): F_D90 = 0.5 + 2 r ⟨l·h⟩², the
+/// scatter terms 1 + (F_D90 − 1)(1 − cos θ)⁵ of light and view, for albedo 1, not renormalized.
+pub fn Fd_Disney<R: Real>(NoV: R, NoL: R, LoH: R, perceptual_roughness: R) -> R {
+    let fd90 = R::c(0.5) + R::c(2.0) * perceptual_roughness * LoH * LoH;
+    let s = |u: R| R::one() + (fd90 - R::one()) * (R::one() - u).pow5();
+    s(NoL) * s(NoV) / R::c(PI)
+}
+
 /// f0 = 0.16 · reflectance² (Frostbite 3.2.1).
 pub fn f0_from_reflectance<R: Real>(reflectance: R) -> R {
     R::c(0.16) * reflectance.sqr()

@@ -211,3 +211,25 @@ fn the_ltc_tables_albedo_is_the_lobes() {
         }
     }
 }
+
+#[test]
+fn disneys_diffuse_reflects_more_than_it_receives() {
+    // At normal view (⟨n·v⟩ = 1, S(⟨n·v⟩) = 1) and r = 1, ⟨l·h⟩² = (1 + μ)/2 for μ = ⟨n·l⟩, so
+    // F_D90 = 1.5 + μ and the albedo 2π ∫ f_d μ dμ = 2 ∫ (1 + (0.5 + μ)(1 − μ)⁵) μ dμ
+    // = 1 + 2 (B(2, 6)/2 + B(3, 6)) = 1 + 1/42 + 1/84 = 29/28: more than 1, which Frostbite's
+    // renormalization (Fd_Burley) corrects. The integrand is a polynomial of degree 7 in μ,
+    // which 8-point Gauss–Legendre integrates exactly.
+    let albedo = |fd: fn(f64, f64, f64, f64) -> f64| -> f64 {
+        cpu_ref::truth::quadrature::gauss_legendre_01(8)
+            .into_iter()
+            .map(|(mu, w)| {
+                let loh = ((1.0 + mu) / 2.0).sqrt();
+                w * 2.0 * std::f64::consts::PI * fd(1.0, mu, loh, 1.0) * mu
+            })
+            .sum()
+    };
+    let disney = albedo(Fd_Disney);
+    assert!((disney - 29.0 / 28.0).abs() < 1e-12, "{disney}");
+    let renormalized = albedo(Fd_Burley);
+    assert!(renormalized < 1.0, "{renormalized}");
+}

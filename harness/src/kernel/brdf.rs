@@ -104,6 +104,20 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             ..Kernel::DEFAULTS
         },
         Kernel {
+            name: "Fd_Disney",
+            files: BRDF,
+            params: &[
+                ("NoV", F),
+                ("NoL", F),
+                ("LoH", F),
+                ("perceptual_roughness", F),
+            ],
+            result: F,
+            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.LoH(), s.r()]]),
+            twin: twin!(|a| Fd_Disney(a[0], a[1], a[2], a[3])),
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
             name: "f0_from_reflectance",
             files: BRDF,
             params: &[("reflectance", F)],
