@@ -3,6 +3,7 @@
 //! call of the library's kernels in WGSL and of their cpu_ref twins on the same f32 values; and
 //! the light as the ground truth's emitter.
 
+use super::compose::{lit, vec3};
 use cpu_ref::area::{
     disk_light_illuminance, disk_light_luminance, disk_light_specular, rectangle_light_illuminance,
     rectangle_light_luminance, rectangle_light_specular, sphere_light_illuminance,
@@ -71,12 +72,6 @@ pub struct AreaLight {
     pub color: [f32; 3],
 }
 
-fn lit(x: f32) -> String {
-    super::compose::lit(x)
-}
-fn vec3(v: [f32; 3]) -> String {
-    super::compose::vec3(v)
-}
 fn rel(q: [f32; 3]) -> String {
     format!("({} - p)", vec3(q))
 }

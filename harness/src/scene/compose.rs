@@ -5,7 +5,7 @@
 //! reflectance)`: the sum over the scene's lights of each light's kernel, times its colour.
 
 use super::area::{AreaLight, Shape};
-use super::file::{cross, normalize, Light, Scene};
+use super::file::{normalize, right_and_up, Light, Scene};
 use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion};
 use cpu_ref::punctual::{
     directional_light, point_light, point_light_intensity, spot_light, spot_light_intensity,
@@ -163,9 +163,7 @@ pub fn light_terms(scene: &Scene) -> Vec<LightTerm> {
                 color,
                 method,
             } => {
-                let right = normalize(right);
-                // up made perpendicular to right: right × (up × right) is up's part across it
-                let up = normalize(cross(cross(right, up), right));
+                let (right, up) = right_and_up(right, up);
                 LightTerm::Area(AreaLight {
                     shape: Shape::Rectangle {
                         center: position,
@@ -283,6 +281,18 @@ pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
     )
 }
 
+/// The inputs of the area lights' lobes as `shade_scene` derives them from the material, as
+/// brdf_standard does (Frostbite 3.2.1): the diffuse colour, f0 and f90.
+pub fn lobes<R: Real>(base_color: Vec3<R>, metallic: R, reflectance: R) -> (Vec3<R>, Vec3<R>, R) {
+    let dielectric = f0_from_reflectance(reflectance);
+    let f0 = base_color.map(|c| dielectric * (R::one() - metallic) + c * metallic);
+    (
+        base_color.scale(R::one() - metallic),
+        f0,
+        f90_micro_occlusion(f0),
+    )
+}
+
 /// The twin of `shade_scene`: the same sum over cpu_ref's kernels, on the pixel's inputs `x`
 /// in `shade_scene`'s parameter order.
 pub fn shade_twin<R: Real>(terms: &[LightTerm], x: &[R]) -> Vec3<R> {
@@ -291,10 +301,7 @@ pub fn shade_twin<R: Real>(terms: &[LightTerm], x: &[R]) -> Vec3<R> {
     let c = |a: f32| R::from_f32(a);
     let (n, v, p, base_color) = (v3(0), v3(3), v3(6), v3(9));
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
-    let diffuse_color = base_color.scale(R::one() - metallic);
-    let dielectric = f0_from_reflectance(reflectance);
-    let f0 = base_color.map(|c| dielectric * (R::one() - metallic) + c * metallic);
-    let f90 = f90_micro_occlusion(f0);
+    let (diffuse_color, f0, f90) = lobes(base_color, metallic, reflectance);
     let mut radiance = Vec3::new(R::zero(), R::zero(), R::zero());
     for t in terms {
         let term = match *t {
@@ -396,6 +403,14 @@ pub fn cosine_name(k: usize) -> String {
 /// The name of spot light `k`'s cone ramp at a pixel: `scene_cone_k(p)`.
 pub fn cone_name(k: usize) -> String {
     format!("scene_cone_{k}")
+}
+
+/// The cone ramp functions `cosines_wgsl` writes: one for each spot light, in light order.
+pub fn cone_names(terms: &[LightTerm]) -> Vec<String> {
+    (0..terms.len())
+        .filter(|&k| matches!(terms[k], LightTerm::Spot { .. }))
+        .map(cone_name)
+        .collect()
 }
 
 /// The share of the pixel's budget a spot's cone may take: the kernels' (kernel/domains.rs,

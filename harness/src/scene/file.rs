@@ -366,10 +366,10 @@ impl Scene {
                         .into(),
                 ));
             }
-            let right = normalize(r.right);
+            let (right, up) = right_and_up(r.right, r.up);
             rectangles.push(Rectangle {
                 right,
-                up: normalize(cross(cross(right, r.up), right)),
+                up,
                 ..r.clone()
             });
         }
@@ -590,6 +590,13 @@ pub fn normalize(a: [f32; 3]) -> [f32; 3] {
 fn finite(a: [f32; 3]) -> bool {
     a.iter().all(|x| x.is_finite())
 }
+/// A rectangle's unit right and up, up made perpendicular to right: right × (up × right) is
+/// up's part across it.
+pub fn right_and_up(right: [f32; 3], up: [f32; 3]) -> ([f32; 3], [f32; 3]) {
+    let right = normalize(right);
+    (right, normalize(cross(cross(right, up), right)))
+}
+
 /// A length: positive and finite.
 fn size(x: f32) -> bool {
     x > 0.0 && x.is_finite()

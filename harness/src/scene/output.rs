@@ -3,7 +3,7 @@
 //! the truth, the verdict of every pixel, summary.json and index.html.
 
 use super::render::{PixelCounts, SceneRender};
-use super::truth::relative_error;
+use super::truth::{relative_error, relative_scale};
 use super::viewer::{pixels_js, VIEWER_JS};
 use super::Scene;
 use crate::kernel::HALF_FLOAT_BUDGET;
@@ -62,7 +62,7 @@ pub fn truth_summary(r: &SceneRender) -> TruthSummary {
             t.not_significant += 1;
         }
         for c in 0..3 {
-            let scale = p.truth.radiance[c].abs().max(floor).max(f64::MIN_POSITIVE);
+            let scale = relative_scale(p.truth.radiance[c], floor);
             t.max_relative_std_error = t.max_relative_std_error.max(p.truth.std_error[c] / scale);
         }
     }

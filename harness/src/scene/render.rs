@@ -10,7 +10,7 @@
 //! functions it reaches in the call graph (shader::prune); every other function is blanked.
 
 use super::compose::{
-    cone_name, cone_stable, cosine_name, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
+    cone_names, cone_stable, cosine_name, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
     LightTerm, SHADE, SHADE_INPUTS,
 };
 use super::file::Scene;
@@ -20,7 +20,7 @@ use crate::check::{interpret, judge, Verdict, CPU_CHUNK};
 use crate::gpu::wrapper::compile_wrapper;
 use crate::gpu::Gpu;
 use crate::kernel::HALF_FLOAT_BUDGET;
-use crate::shader::prune::{prune, readable};
+use crate::shader::prune::{prune, pruned, readable};
 use crate::shader::{Program, Source};
 use crate::Error;
 use rayon::prelude::*;
@@ -180,43 +180,19 @@ pub struct Composed {
 /// function they do not reach blanked.
 pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
     let terms = light_terms(scene);
-    // what shade_scene calls, asked of the library first: a user's files that lack a function
-    // hear which, not an error in generated text
-    let lib = Program::compile(library.clone())?;
-    let mut needed = effects(&terms);
-    if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
-        needed.extend(["f0_from_reflectance", "f90_micro_occlusion", "Fd_Lambert"]);
-    }
-    let missing: Vec<&str> = needed
-        .into_iter()
-        .filter(|f| lib.function(f).is_none())
-        .collect();
-    if !missing.is_empty() {
-        let files: Vec<String> = library.files().map(|f| f.display().to_string()).collect();
-        return Err(Error::input(format!(
-            "{}: its lights need {}, which {} do not define (the shipped library's shaders/ \
-             does: add the files that define them, or leave out --shader to use it)",
-            scene.path.display(),
-            missing.join(", "),
-            files.join(", ")
-        )));
-    }
     let mut source = library.clone();
     source.push(
         format!("{} (composed)", scene.path.display()),
         &(shade_wgsl(scene, &terms) + &cosines_wgsl(&terms)),
     );
-    let whole = Program::compile(source)?;
+    let whole = Program::compile(source)
+        .map_err(|e| missing_functions(library, scene, &terms).unwrap_or(e))?;
     let mut roots = vec![SHADE.to_string()];
     roots.extend((0..terms.len()).map(cosine_name));
-    for (k, t) in terms.iter().enumerate() {
-        if matches!(t, LightTerm::Spot { .. }) {
-            roots.push(cone_name(k));
-        }
-    }
+    roots.extend(cone_names(&terms));
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
     let program = prune(&whole, &roots)?;
-    let module = readable(&prune(&whole, &[SHADE])?.source);
+    let module = readable(&pruned(&whole, &[SHADE])?);
     let functions = program
         .module
         .functions
@@ -229,6 +205,32 @@ pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
         module,
         functions,
     })
+}
+
+/// Why composing `scene` from `library` failed, when the library lacks a function
+/// `shade_scene` calls: the scene, the functions and the files, rather than naga's error in the
+/// generated text. None when it has them all (the error is then the composed text's own).
+fn missing_functions(library: &Source, scene: &Scene, terms: &[LightTerm]) -> Option<Error> {
+    let lib = Program::compile(library.clone()).ok()?;
+    let mut needed = effects(terms);
+    if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
+        needed.extend(["f0_from_reflectance", "f90_micro_occlusion", "Fd_Lambert"]);
+    }
+    let missing: Vec<&str> = needed
+        .into_iter()
+        .filter(|f| lib.function(f).is_none())
+        .collect();
+    if missing.is_empty() {
+        return None;
+    }
+    let files: Vec<String> = library.files().map(|f| f.display().to_string()).collect();
+    Some(Error::input(format!(
+        "{}: its lights need {}, which {} do not define (the shipped library's shaders/ does: \
+         add the files that define them, or leave out --shader to use it)",
+        scene.path.display(),
+        missing.join(", "),
+        files.join(", ")
+    )))
 }
 
 /// The seed of the ground truth's streams.
@@ -259,11 +261,9 @@ pub fn render(
     let cosines = (0..terms.len())
         .map(|k| composed(&cosine_name(k)))
         .collect::<Result<Vec<_>, _>>()?;
-    let cones = terms
+    let cones = cone_names(&terms)
         .iter()
-        .enumerate()
-        .filter(|(_, t)| matches!(t, LightTerm::Spot { .. }))
-        .map(|(k, _)| composed(&cone_name(k)))
+        .map(|name| composed(name))
         .collect::<Result<Vec<_>, _>>()?;
     progress("G-buffer");
     let clock = std::time::Instant::now();

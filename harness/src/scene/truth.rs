@@ -7,8 +7,8 @@
 //! direct and unoccluded, as theirs is.
 
 use super::area::AreaLight;
-use super::compose::{shade_twin, LightTerm};
-use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion, MIN_PERCEPTUAL_ROUGHNESS};
+use super::compose::{lobes, shade_twin, LightTerm};
+use cpu_ref::brdf::MIN_PERCEPTUAL_ROUGHNESS;
 use cpu_ref::truth::lights::{reflected_luminance, specular_lobe, BrdfSampling, Strategy};
 use cpu_ref::truth::sampling::frame;
 use wgsl_cpu::Vec3;
@@ -69,11 +69,9 @@ fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64;
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
     let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let alpha = r * r;
-    let dielectric = f0_from_reflectance(reflectance);
-    let [f0r, f0g, f0b] = base.map(|c| dielectric * (1.0 - metallic) + c * metallic);
-    let f0 = Vec3::new(f0r, f0g, f0b);
-    let f90 = f90_micro_occlusion(f0);
-    let diffuse = base.map(|c| (1.0 - metallic) * c / std::f64::consts::PI);
+    let (diffuse_color, f0, f90) =
+        lobes(Vec3::new(base[0], base[1], base[2]), metallic, reflectance);
+    let diffuse = diffuse_color.to_array().map(|c| c / std::f64::consts::PI);
     let f = |l: Vec3<f64>| {
         let s = specular_lobe(v, l, f0, f90, alpha);
         let cos = l.z.max(0.0);
@@ -101,6 +99,12 @@ fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64;
     )
 }
 
+/// What a difference from the truth `truth` is relative to: the truth, or `floor` where the
+/// truth is smaller.
+pub fn relative_scale(truth: f64, floor: f64) -> f64 {
+    truth.abs().max(floor).max(f64::MIN_POSITIVE)
+}
+
 /// How far the real-time value `gpu` is from the truth, relative to it or to `floor` where
 /// the truth is smaller (the worst channel), and whether the difference is significant: larger
 /// than three standard errors in some channel. Where it is not, the truth cannot say whether
@@ -112,8 +116,7 @@ pub fn relative_error(gpu: [f32; 3], t: &Estimate, floor: f64) -> (f64, bool) {
         let d = (g as f64 - truth).abs();
         if d > 3.0 * std_error {
             significant = true;
-            let scale = truth.abs().max(floor).max(f64::MIN_POSITIVE);
-            worst = worst.max(d / scale);
+            worst = worst.max(d / relative_scale(truth, floor));
         }
     }
     (worst, significant)

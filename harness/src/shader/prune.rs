@@ -42,10 +42,15 @@ fn calls(block: &Block, out: &mut Vec<Handle<Function>>) {
     }
 }
 
-/// `program` with only what the functions named `roots` need: every other function's text,
-/// with the comment lines and attributes just above it, replaced by spaces (newlines kept).
-/// Constants, structs and aliases stay: they cost nothing at run time.
+/// `program` with only what the functions named `roots` need (`pruned`), parsed and validated.
 pub fn prune(program: &Program, roots: &[&str]) -> Result<Program, Error> {
+    Program::compile(pruned(program, roots)?)
+}
+
+/// The source of `program` with only what the functions named `roots` need: every other
+/// function's text, with the comment lines and attributes just above it, replaced by spaces
+/// (newlines kept). Constants, structs and aliases stay: they cost nothing at run time.
+pub fn pruned(program: &Program, roots: &[&str]) -> Result<Source, Error> {
     let handles = roots
         .iter()
         .map(|r| {
@@ -74,7 +79,7 @@ pub fn prune(program: &Program, roots: &[&str]) -> Result<Program, Error> {
     let text = String::from_utf8(pruned).map_err(|e| Error::Internal(e.to_string()))?;
     let mut source = program.source.clone();
     source.text = text;
-    Program::compile(source)
+    Ok(source)
 }
 
 /// Where a function's declaration begins: the start of the line of its `fn`, or of the comment
