@@ -2,7 +2,7 @@
 
 use crate::{load_program, open_gpu, GpuArgs, ShaderArgs, EXIT_FAIL};
 use harness::report;
-use harness::scene::{file::MAX_PIXELS, Scene};
+use harness::scene::{file::MAX_PIXELS, output, Scene};
 use harness::{Check, Error, Progress};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
@@ -124,13 +124,12 @@ pub fn run(a: CheckArgs) -> Result<u8, Error> {
             }
             spinner.set_message(format!("scene {what}"));
         }
-        Progress::SceneDone(e) => {
+        Progress::SceneDone { name, render } => {
             spinner.suspend(|| {
                 eprintln!(
-                    "scene {}: {}  {}",
-                    e.name,
-                    e.line,
-                    if e.passed { "PASS" } else { "FAIL" }
+                    "scene {name}: {}  {}",
+                    output::line(render),
+                    output::verdict(render)
                 )
             });
         }

@@ -99,20 +99,11 @@ pub fn run(a: RenderArgs) -> Result<u8, Error> {
         output::write(out, &scene, &r, &command, &library.shader_flags())
             .map_err(|e| Error::output(out, e))?;
     }
-    let c = r.counts();
     eprintln!(
-        "{}: {} × {}, {} pixels judged ({}); conformance {} failing, correctness {}, \
-         stability {}; worst {:.1} ULP: {}",
+        "{}: {}: {}",
         a.scene.display(),
-        r.width,
-        r.height,
-        c.judged,
-        r.effects.join(", "),
-        c.conformance_failures,
-        c.correctness_failures,
-        c.stability_failures,
-        c.worst_ulp,
-        if r.passed() { "PASS" } else { "FAIL" }
+        output::line(&r),
+        output::verdict(&r)
     );
     if let Some(out) = &a.out {
         eprintln!("report: {}", out.join("index.html").display());

@@ -38,7 +38,10 @@ pub enum Progress<'a> {
     /// A scene is being rendered: which, and what is being done.
     Scene(&'a str),
     /// A scene is done.
-    SceneDone(&'a SceneEntry),
+    SceneDone {
+        name: &'a str,
+        render: &'a SceneRender,
+    },
 }
 
 /// A check to run: which kernels of which program, on how many cases from which seed, with
@@ -251,7 +254,10 @@ impl<'p> Check<'p> {
                     (tell.borrow_mut())(Progress::Scene(&format!("{name}: {what}")))
                 })?
             };
-            progress(Progress::SceneDone(&entry(sc, &r, "", &self.command, "")));
+            progress(Progress::SceneDone {
+                name: &name,
+                render: &r,
+            });
             scenes.push((sc.clone(), r));
         }
         Ok(Report {
@@ -447,27 +453,7 @@ impl Report {
 
 /// What the check's report says of one scene (its folder `folder` under scenes/).
 fn entry(sc: &Scene, r: &SceneRender, folder: &str, command: &str, flags: &str) -> SceneEntry {
-    let c = r.counts();
-    let t = scene::output::truth_summary(r);
-    let line = format!(
-        "{} × {}; effects {} (G-buffer {:.0} ms, their shading on the GPU {:.0} ms); {} pixels: \
-         conformance {} failing, correctness {}, stability {} of {} judged; against the truth \
-         ({} samples), mean relative error {:.2e} where it is beyond the truth's noise ({} \
-         pixels)",
-        r.width,
-        r.height,
-        r.effects.join(", "),
-        1e3 * r.timings.gbuffer_s,
-        1e3 * r.timings.shade_s,
-        c.pixels,
-        c.conformance_failures,
-        c.correctness_failures,
-        c.stability_failures,
-        c.in_domain,
-        t.samples,
-        t.mean_relative_error,
-        t.significant
-    );
+    let line = scene::output::line(r);
     let failure = (!r.passed()).then(|| {
         r.failing()
             .iter()

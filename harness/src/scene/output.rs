@@ -214,6 +214,32 @@ pub fn summary(
     })
 }
 
+/// One line on a render: size, effects and their GPU time, the verdicts' counts, the truth.
+pub fn line(r: &SceneRender) -> String {
+    let c = r.counts();
+    let t = truth_summary(r);
+    format!(
+        "{} × {}; effects {} (G-buffer {:.0} ms, their shading on the GPU {:.0} ms); {} pixels: \
+         conformance {} failing, correctness {}, stability {} of {} judged, worst {:.1} ULP; \
+         against the truth ({} samples), mean relative error {:.2e} where it is beyond the \
+         truth's noise ({} pixels)",
+        r.width,
+        r.height,
+        r.effects.join(", "),
+        1e3 * r.timings.gbuffer_s,
+        1e3 * r.timings.shade_s,
+        c.pixels,
+        c.conformance_failures,
+        c.correctness_failures,
+        c.stability_failures,
+        c.in_domain,
+        c.worst_ulp,
+        t.samples,
+        t.mean_relative_error,
+        t.significant
+    )
+}
+
 /// PASS or FAIL (conformance and correctness), and whether stability held where judged.
 pub fn verdict(r: &SceneRender) -> &'static str {
     match (r.passed(), r.stable()) {
