@@ -34,11 +34,7 @@ fn at_size(mut scene: Scene, w: u32, h: u32) -> Scene {
 }
 
 fn roughness_scene() -> Scene {
-    Scene::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/scenes/roughness.toml"
-    )))
-    .unwrap()
+    shipped_scene("roughness.toml")
 }
 
 /// The nearest hit of the pixel (x, y)'s ray in f64, with how far the GPU's f32 cast of it may

@@ -1,10 +1,22 @@
 //! The kernels of shaders/brdf.wgsl.
 #![allow(non_snake_case)]
 
-use super::entry::{cat, twin, v3, Domain, Kernel, F, V};
+use super::entry::{cat, twin, v3, Args, Domain, Kernel, F, V};
+use crate::cases::{Light, Surface};
+use crate::shader::Ty;
 use cpu_ref::brdf::*;
 
 const BRDF: &[&str] = &["common.wgsl", "brdf.wgsl"];
+
+/// The parameters of Burley's diffuse, renormalized or not, and their arguments in a case.
+const BURLEY_PARAMS: &[(&str, Ty)] = &[
+    ("NoV", F),
+    ("NoL", F),
+    ("LoH", F),
+    ("perceptual_roughness", F),
+];
+const BURLEY_ARGS: fn(&Surface, &Light) -> Args =
+    |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.LoH(), s.r()]]);
 
 const ABOVE_FLOOR: Domain = Domain {
     contains: |s, _| s.phys().perceptual_roughness >= MIN_PERCEPTUAL_ROUGHNESS,
@@ -92,28 +104,18 @@ pub fn brdf_kernels() -> Vec<Kernel> {
         Kernel {
             name: "Fd_Burley",
             files: BRDF,
-            params: &[
-                ("NoV", F),
-                ("NoL", F),
-                ("LoH", F),
-                ("perceptual_roughness", F),
-            ],
+            params: BURLEY_PARAMS,
             result: F,
-            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.LoH(), s.r()]]),
+            args: BURLEY_ARGS,
             twin: twin!(|a| Fd_Burley(a[0], a[1], a[2], a[3])),
             ..Kernel::DEFAULTS
         },
         Kernel {
             name: "Fd_Disney",
             files: BRDF,
-            params: &[
-                ("NoV", F),
-                ("NoL", F),
-                ("LoH", F),
-                ("perceptual_roughness", F),
-            ],
+            params: BURLEY_PARAMS,
             result: F,
-            args: |s, _| cat(&[&[s.NoV_guarded(), s.NoL(), s.LoH(), s.r()]]),
+            args: BURLEY_ARGS,
             twin: twin!(|a| Fd_Disney(a[0], a[1], a[2], a[3])),
             ..Kernel::DEFAULTS
         },

@@ -168,11 +168,7 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
                 .map(|(n, x)| format!("{} = {}", escape(n), number(*x as f64)))
                 .collect::<Vec<_>>()
                 .join(", "),
-            _ => a
-                .iter()
-                .map(|x| number(*x as f64))
-                .collect::<Vec<_>>()
-                .join(", "),
+            _ => numbers(a),
         };
         if let Some(w) = &s.worst {
             let what = if !w.verdict.judged {
@@ -192,7 +188,7 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
                  <tr><td class=l>reference</td><td class=l>{}</td></tr></table>\
                  <p>Reproduce: <code>pbrcheck eval {k} --backend gpu --input worst-{k}.csv{flags}</code> (and <code>--backend cpu</code> for the envelope, <code>--backend ref</code> for the reference).</p>",
                 args(&w.args),
-                w.gpu.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+                numbers(&w.gpu),
                 ranges(&w.envelope),
                 ranges(&w.math),
                 ranges(&w.reference),
@@ -212,7 +208,7 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
                 h.push_str(&format!(
                     "<tr><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td><td class=l>{}</td></tr>",
                     args(&f.args),
-                    f.gpu.iter().map(|x| number(*x as f64)).collect::<Vec<_>>().join(", "),
+                    numbers(&f.gpu),
                     ranges(&f.envelope),
                     failed_verdicts(&f.verdict)
                 ));
@@ -415,6 +411,14 @@ fn number(x: f64) -> String {
     } else {
         format!("{}", (x * 1e6).round() / 1e6)
     }
+}
+
+/// f32 values as `number` writes them, comma separated.
+fn numbers(v: &[f32]) -> String {
+    v.iter()
+        .map(|&x| number(x as f64))
+        .collect::<Vec<_>>()
+        .join(", ")
 }
 
 /// Per-channel ranges [lo, hi], "no bound" where an end is infinite.
