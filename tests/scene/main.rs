@@ -8,6 +8,7 @@ mod area;
 mod browser;
 #[path = "../common/mod.rs"]
 mod common;
+mod environment;
 
 use harness::scene::{compose, render, Scene};
 use harness::shader::{mutated_library, Source};
@@ -223,8 +224,13 @@ fn every_shipped_scene_passes() {
             } else {
                 assert!(r.passed() && r.stable(), "{name}: {c:?}");
             }
-            // stability is judged somewhere: where a light has a stable domain, on most
-            assert!(c.in_domain > 0, "{name}: {c:?}");
+            if scene.environment.is_some() {
+                // a filtered fetch is held to no f16 precision (kernel/ibl.rs, FILTERED)
+                assert_eq!(c.in_domain, 0, "{name}: {c:?}");
+            } else {
+                // stability is judged somewhere: where a light has a stable domain, on most
+                assert!(c.in_domain > 0, "{name}: {c:?}");
+            }
             seen += 1;
         }
     }

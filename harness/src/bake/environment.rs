@@ -31,16 +31,7 @@ pub fn bake_environment(
     samples: u32,
 ) -> Result<(Baked, bool), Error> {
     let env = load(name, face_width)?;
-    let mut key = Hash::new("ld");
-    key.bytes(program.source.text.as_bytes())
-        .bytes(&(levels as u64).to_le_bytes())
-        .bytes(&samples.to_le_bytes())
-        .cube(&env.cube);
-    let (flat, hit) = cached("ld", &key, flat_len(face_width, levels), || {
-        let ld = prefilter_gpu(gpu, program, &env.cube, levels, samples)?;
-        Ok(flatten(&ld))
-    })?;
-    let ld = unflatten(&flat, face_width, levels);
+    let (ld, hit) = prefilter_cached(gpu, program, &env.cube, levels, samples)?;
     let (sh, _) = project_sh9_gpu(gpu, program, &env.cube)?;
     Ok((
         Baked {
@@ -52,6 +43,29 @@ pub fn bake_environment(
         },
         hit,
     ))
+}
+
+/// A cubemap's prefiltered mips (`levels` levels, `samples` GGX samples a texel), baked on the
+/// GPU or read from the cache (keyed by the baking shader, the settings and every texel); and
+/// whether they came from the cache.
+pub fn prefilter_cached(
+    gpu: &Gpu,
+    program: &Program,
+    cube: &Cubemap,
+    levels: usize,
+    samples: u32,
+) -> Result<(Cubemap, bool), Error> {
+    let face_width = cube.face_width();
+    let mut key = Hash::new("ld");
+    key.bytes(program.source.text.as_bytes())
+        .bytes(&(levels as u64).to_le_bytes())
+        .bytes(&samples.to_le_bytes())
+        .cube(cube);
+    let (flat, hit) = cached("ld", &key, flat_len(face_width, levels), || {
+        let ld = prefilter_gpu(gpu, program, cube, levels, samples)?;
+        Ok(flatten(&ld))
+    })?;
+    Ok((unflatten(&flat, face_width, levels), hit))
 }
 
 /// A cubemap's texels, level by level, face by face, as the cache keeps them.

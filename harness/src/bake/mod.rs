@@ -14,6 +14,6 @@ pub mod skybox;
 pub use cache::{cache_dir, cached, Hash};
 pub use check::{check_prefilter, BakeCheck};
 pub use dfg::{bake_dfg, DfgAxis, DfgTable, DFG_BAKE_SAMPLES};
-pub use environment::{bake_environment, flatten, unflatten, Baked};
+pub use environment::{bake_environment, flatten, prefilter_cached, unflatten, Baked};
 pub use prefilter::{level_roughness, prefilter_cpu, prefilter_gpu};
 pub use sh9::{check_sh9, project_sh9_gpu, Sh9, SH9_NAMES};

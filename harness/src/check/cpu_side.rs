@@ -36,7 +36,7 @@ pub fn reference_interval(
 
 /// A sampling kernel's twin is f64 only: it rounds each of its few thousand operations by 2⁻⁵³,
 /// and 1e-12 relative around its value holds them with room to spare.
-fn sampled_interval(value: &[f64]) -> Vec<Interval> {
+pub fn sampled_interval(value: &[f64]) -> Vec<Interval> {
     value
         .iter()
         .map(|&v| {

@@ -65,7 +65,7 @@ pub fn write_check_report(
     let summary = serde_json::json!({
         "tool": "pbrcheck",
         "version": env!("CARGO_PKG_VERSION"),
-        "format": 1,
+        "format": 2,
         "command": command,
         "seed": seed,
         "adapter": adapter,

@@ -2,14 +2,20 @@
 //! its twin composed the same way from cpu_ref's: only the effects a scene calls for are in it.
 //!
 //! A pixel is a case of `shade_scene(n, v, p, base_color, metallic, perceptual_roughness,
-//! reflectance)`: the sum over the scene's lights of each light's kernel, times its colour.
+//! reflectance)`: the sum over the scene's lights of each light's kernel, times its colour, and
+//! with an environment the split sum's terms (then with the prefiltered cube, the DFG table and
+//! their sampler as parameters); a pixel that sees no object is a case of
+//! `shade_background(d, environment, environment_sampler)`.
 
 use super::area::{AreaLight, Shape};
-use super::file::{normalize, right_and_up, Light, Scene};
+use super::file::{normalize, right_and_up, Light, Scene, SpecularFetch};
 use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion};
+use cpu_ref::ibl::{ibl_diffuse_radiance, ibl_specular_radiance, ibl_specular_radiance_mirror};
 use cpu_ref::punctual::{
     directional_light, point_light, point_light_intensity, spot_light, spot_light_intensity,
 };
+use wgsl_cpu::texture::cubemap::Cubemap;
+use wgsl_cpu::texture::texture2d::Texture2d;
 use wgsl_cpu::{Real, Vec3};
 
 /// The composed function's name.
@@ -17,6 +23,97 @@ pub const SHADE: &str = "shade_scene";
 
 /// The parameters of `shade_scene`, as the G-buffer gives them per pixel (f32 columns).
 pub const SHADE_INPUTS: usize = 3 + 3 + 3 + 3 + 1 + 1 + 1;
+
+/// The background's function: the environment seen along a camera ray `d`.
+pub const BACKGROUND: &str = "shade_background";
+
+/// The environment's term: the split sum under `intensity` × the map, with the map's nine SH
+/// coefficients as f32 literals (projected from the map in f64 by cpu_ref's `project_sh9`, the
+/// twin of the GPU bake that `check` verifies).
+#[derive(Clone, Debug)]
+pub struct EnvironmentTerm {
+    pub intensity: f32,
+    pub sh: [[f32; 3]; 9],
+    pub specular: SpecularFetch,
+    pub background: bool,
+}
+
+/// The scene's environment term, if it has an environment.
+pub fn environment_term(scene: &Scene) -> Option<EnvironmentTerm> {
+    let e = scene.environment.as_ref()?;
+    let sh = cpu_ref::ibl_bake::project_sh9(&e.cube);
+    Some(EnvironmentTerm {
+        intensity: e.intensity,
+        sh: sh.map(|c| c.map(|x| x as f32)),
+        specular: e.specular,
+        background: e.background,
+    })
+}
+
+impl EnvironmentTerm {
+    /// The split sum's specular kernel for this fetch direction.
+    pub fn specular_kernel(&self) -> &'static str {
+        match self.specular {
+            SpecularFetch::Dominant => "ibl_specular_radiance",
+            SpecularFetch::Mirror => "ibl_specular_radiance_mirror",
+        }
+    }
+
+    /// The library kernels the environment's terms call.
+    pub fn kernels(&self) -> Vec<&'static str> {
+        let mut k = vec![self.specular_kernel(), "ibl_diffuse_radiance"];
+        if self.background {
+            k.push("skybox_radiance");
+        }
+        k
+    }
+
+    /// The map's mean radiance, the largest channel (c₀ Y₀₀: ∫ Y₀₀ dω / 4π = Y₀₀), times the
+    /// intensity: what a white Lambertian surface under a uniform sky of that mean reflects.
+    pub fn white(&self) -> f64 {
+        let y00 = 0.5 / std::f64::consts::PI.sqrt();
+        let c0 = self.sh[0].iter().fold(0f32, |m, &c| m.max(c)) as f64;
+        self.intensity as f64 * c0 * y00
+    }
+
+    /// The WGSL of `shade_background`.
+    pub fn background_wgsl(&self) -> String {
+        format!(
+            "\n// ---- composed by pbrcheck: the environment where no object is seen\n\
+             fn {BACKGROUND}(d: vec3<f32>, environment: texture_cube<f32>, environment_sampler: \
+             sampler) -> vec3<f32> {{\n    return {} * skybox_radiance(environment, \
+             environment_sampler, d);\n}}\n",
+            lit(self.intensity)
+        )
+    }
+
+    /// The twin of the environment's terms in `shade_scene`, in f64 on the textures the GPU
+    /// samples (cpu_ref's sampled twins; `x` in `shade_scene`'s parameter order).
+    pub fn twin(&self, prefiltered: &Cubemap, dfg: &Texture2d, x: &[f64]) -> [f64; 3] {
+        let v3 = |i: usize| Vec3::new(x[i], x[i + 1], x[i + 2]);
+        let (n, v, base_color) = (v3(0), v3(3), v3(9));
+        let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
+        let (diffuse_color, f0, f90) = lobes(base_color, metallic, reflectance);
+        let specular = match self.specular {
+            SpecularFetch::Dominant => ibl_specular_radiance,
+            SpecularFetch::Mirror => ibl_specular_radiance_mirror,
+        };
+        let s = specular(prefiltered, dfg, n, v, f0.to_array(), f90, roughness);
+        let sh = self
+            .sh
+            .map(|c| Vec3::new(c[0] as f64, c[1] as f64, c[2] as f64));
+        let d = ibl_diffuse_radiance(dfg, n, v, roughness, sh);
+        let c = diffuse_color.to_array();
+        let k = self.intensity as f64;
+        [0, 1, 2].map(|i| k * (s[i] + c[i] * d[i]))
+    }
+
+    /// The twin of `shade_background`.
+    pub fn background_twin(&self, environment: &Cubemap, d: [f64; 3]) -> [f64; 3] {
+        let l = cpu_ref::ibl::skybox_radiance(environment, Vec3::new(d[0], d[1], d[2]));
+        l.map(|c| self.intensity as f64 * c)
+    }
+}
 
 /// One light's parameters as the kernel takes them, each an f32 the WGSL and the twin share.
 #[derive(Clone, Copy, Debug)]
@@ -214,7 +311,7 @@ pub(super) fn vec3(v: [f32; 3]) -> String {
 }
 
 /// The WGSL of `shade_scene`, to append to the library.
-pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
+pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm], env: Option<&EnvironmentTerm>) -> String {
     let mut body = String::new();
     let material = "base_color, metallic, perceptual_roughness, reflectance";
     for t in terms {
@@ -263,8 +360,22 @@ pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
         };
         body += &format!("    radiance += {call};\n");
     }
-    // the lobes' inputs the area lights' kernels take, as brdf_standard derives them
-    let lobes = if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
+    let mut textures = "";
+    if let Some(e) = env {
+        let sh: Vec<String> = e.sh.iter().map(|&c| vec3(c)).collect();
+        body += &format!(
+            "    radiance += {} * ({}(n, v, f0, f90, perceptual_roughness, prefiltered, dfg, \
+             ibl_sampler) + diffuse_color * ibl_diffuse_radiance(n, v, perceptual_roughness, \
+             dfg, ibl_sampler, {}));\n",
+            lit(e.intensity),
+            e.specular_kernel(),
+            sh.join(", ")
+        );
+        textures = ", prefiltered: texture_cube<f32>, dfg: texture_2d<f32>, ibl_sampler: sampler";
+    }
+    // the lobes' inputs the area lights' and the environment's kernels take, as brdf_standard
+    // derives them
+    let lobes = if env.is_some() || terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
         "    let diffuse_color = (1.0 - metallic) * base_color;\n\
          \x20   let f0 = vec3<f32>(f0_from_reflectance(reflectance) * (1.0 - metallic)) + \
          base_color * metallic;\n\
@@ -275,7 +386,7 @@ pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm]) -> String {
     format!(
         "\n// ---- composed by pbrcheck for {}: the sum of its lights\n\
          fn {SHADE}(n: vec3<f32>, v: vec3<f32>, p: vec3<f32>, base_color: vec3<f32>, \
-         metallic: f32, perceptual_roughness: f32, reflectance: f32) -> vec3<f32> {{\n\
+         metallic: f32, perceptual_roughness: f32, reflectance: f32{textures}) -> vec3<f32> {{\n\
          {lobes}\x20   var radiance = vec3<f32>(0.0);\n{body}\x20   return radiance;\n}}\n",
         scene.path.display()
     )

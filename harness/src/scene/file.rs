@@ -4,7 +4,9 @@ use super::area::Method;
 use crate::{Error, Location};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use toml::Spanned;
+use wgsl_cpu::texture::cubemap::Cubemap;
 
 /// A scene as its file gives it, checked: every material a sphere or plane names exists, every
 /// vector that must be a direction has a length, every size is positive.
@@ -19,6 +21,75 @@ pub struct Scene {
     pub rectangles: Vec<Rectangle>,
     pub boxes: Vec<Cuboid>,
     pub lights: Vec<Light>,
+    pub environment: Option<SceneEnvironment>,
+}
+
+/// Where the split sum fetches prefiltered radiance: in Frostbite's dominant direction
+/// (listing 22), or in the mirror direction (what the dominant direction corrects at r ≥ 0.8).
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SpecularFetch {
+    #[default]
+    Dominant,
+    Mirror,
+}
+
+/// Image based lighting as the file gives it: `map`, a shipped map's or a synthetic sky's name
+/// (`pbrcheck bake --help` lists them) or an image file relative to the scene file, its
+/// radiance times `intensity`, resampled to a cubemap of faces `size` texels wide.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct EnvironmentTable {
+    map: String,
+    #[serde(default = "one")]
+    intensity: f32,
+    #[serde(default = "face_width")]
+    size: u32,
+    #[serde(default)]
+    specular: SpecularFetch,
+    /// Drawn where no object is seen.
+    #[serde(default = "yes")]
+    background: bool,
+}
+
+fn one() -> f32 {
+    1.0
+}
+fn face_width() -> u32 {
+    64
+}
+fn yes() -> bool {
+    true
+}
+
+/// The face widths an environment may be resampled to: powers of two, small enough that the
+/// prefiltered chain bakes in seconds on a software GPU.
+pub const ENVIRONMENT_SIZES: std::ops::RangeInclusive<u32> = 4..=512;
+
+/// A scene's environment, loaded: its level-0 cubemap (the truth and the background read it;
+/// the prefiltered mips are baked from it at render time), and how the split sum uses it.
+#[derive(Clone)]
+pub struct SceneEnvironment {
+    /// The map as the file names it.
+    pub map: String,
+    pub cube: Arc<Cubemap>,
+    pub intensity: f32,
+    pub specular: SpecularFetch,
+    pub background: bool,
+    /// What loading clamped or changed (negative texels, ...).
+    pub warnings: Vec<String>,
+}
+
+impl std::fmt::Debug for SceneEnvironment {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("SceneEnvironment")
+            .field("map", &self.map)
+            .field("face_width", &self.cube.face_width())
+            .field("intensity", &self.intensity)
+            .field("specular", &self.specular)
+            .field("background", &self.background)
+            .finish()
+    }
 }
 
 /// A pinhole camera.
@@ -196,7 +267,8 @@ pub enum Light {
 }
 
 /// A row of spheres over one material parameter: `count` spheres from `start` by `step`, the
-/// parameter from `from` to `to` (the seed report's rows over roughness in one entry).
+/// parameter from `from` to `to` (the seed report's rows over roughness in one entry); with
+/// `across`, a grid: each row repeated along `across.step` over a second parameter.
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct Sweep {
@@ -208,6 +280,39 @@ struct Sweep {
     step: [f32; 3],
     radius: f32,
     material: String,
+    across: Option<Axis>,
+}
+
+/// A grid's second axis.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Axis {
+    parameter: String,
+    from: f32,
+    to: f32,
+    count: u32,
+    step: [f32; 3],
+}
+
+/// The k-th of `count` values from `from` to `to`.
+fn sweep_value(from: f32, to: f32, count: u32, k: u32) -> f32 {
+    if count == 1 {
+        from
+    } else {
+        from + (to - from) * (k as f32 / (count - 1) as f32)
+    }
+}
+
+/// A material with one parameter set, or None for a parameter a sweep cannot vary.
+fn with_parameter(m: &Material, parameter: &str, x: f32) -> Option<Material> {
+    let mut m = m.clone();
+    match parameter {
+        "roughness" => m.roughness = x,
+        "metallic" => m.metallic = x,
+        "reflectance" => m.reflectance = x,
+        _ => return None,
+    }
+    Some(m)
 }
 
 #[derive(Deserialize)]
@@ -230,6 +335,7 @@ struct SceneFile {
     light: Vec<Spanned<Light>>,
     #[serde(default)]
     sweep: Vec<Spanned<Sweep>>,
+    environment: Option<Spanned<EnvironmentTable>>,
 }
 
 /// The most pixels a scene renders: each is a case the CPU interprets twice (about 10⁶ a
@@ -393,39 +499,48 @@ impl Scene {
                 .find(|m| m.name == sw.material)
                 .unwrap()
                 .clone();
-            if !(1..=64).contains(&sw.count) || sw.radius.is_nan() || sw.radius <= 0.0 {
+            let (rows, across) = match &sw.across {
+                Some(a) => (a.count, Some(a)),
+                None => (1, None),
+            };
+            if !(1..=64).contains(&sw.count)
+                || !(1..=64).contains(&rows)
+                || sw.radius.is_nan()
+                || sw.radius <= 0.0
+            {
                 return Err(fail(
                     s,
-                    "sweep: 1 to 64 spheres of a positive radius".into(),
+                    "sweep: 1 to 64 spheres a row, 1 to 64 rows, of a positive radius".into(),
                 ));
             }
-            if !((0.0..=1.0).contains(&sw.from) && (0.0..=1.0).contains(&sw.to)) {
+            let unit = |x: f32| (0.0..=1.0).contains(&x);
+            if !(unit(sw.from) && unit(sw.to) && across.is_none_or(|a| unit(a.from) && unit(a.to)))
+            {
                 return Err(fail(s, "sweep: from and to in [0, 1]".into()));
             }
-            for k in 0..sw.count {
-                let t = if sw.count == 1 {
-                    0.0
-                } else {
-                    k as f32 / (sw.count - 1) as f32
-                };
-                let x = sw.from + (sw.to - sw.from) * t;
-                let mut m = base.clone();
-                match sw.parameter.as_str() {
-                    "roughness" => m.roughness = x,
-                    "metallic" => m.metallic = x,
-                    "reflectance" => m.reflectance = x,
-                    other => {
-                        return Err(fail(
-                            s,
-                            format!(
-                                "sweep parameter {other:?}: roughness, metallic or reflectance"
-                            ),
-                        ))
-                    }
+            for name in std::iter::once(&sw.parameter).chain(across.map(|a| &a.parameter)) {
+                if with_parameter(&base, name, 0.0).is_none() {
+                    return Err(fail(
+                        s,
+                        format!("sweep parameter {name:?}: roughness, metallic or reflectance"),
+                    ));
                 }
-                m.name = format!("{} ({} {x:.3})", base.name, sw.parameter);
-                let center = [0, 1, 2].map(|i| sw.start[i] + sw.step[i] * k as f32);
-                swept.push((m, center, sw.radius));
+            }
+            for row in 0..rows {
+                for k in 0..sw.count {
+                    let x = sweep_value(sw.from, sw.to, sw.count, k);
+                    let mut m = with_parameter(&base, &sw.parameter, x).expect("checked");
+                    let mut name = format!("{} ({} {x:.3}", base.name, sw.parameter);
+                    let mut center = [0, 1, 2].map(|i| sw.start[i] + sw.step[i] * k as f32);
+                    if let Some(a) = across {
+                        let y = sweep_value(a.from, a.to, a.count, row);
+                        m = with_parameter(&m, &a.parameter, y).expect("checked");
+                        name += &format!(", {} {y:.3}", a.parameter);
+                        center = [0, 1, 2].map(|i| center[i] + a.step[i] * row as f32);
+                    }
+                    m.name = name + ")";
+                    swept.push((m, center, sw.radius));
+                }
             }
         }
         for (m, center, radius) in swept {
@@ -529,6 +644,10 @@ impl Scene {
             }
             lights.push(light);
         }
+        let environment = match &file.environment {
+            Some(e) => Some(environment(path, e.get_ref()).map_err(|m| fail(e.span().start, m))?),
+            None => None,
+        };
         if spheres.is_empty()
             && planes.is_empty()
             && disks.is_empty()
@@ -550,6 +669,7 @@ impl Scene {
             rectangles,
             boxes,
             lights,
+            environment,
         })
     }
 
@@ -559,6 +679,49 @@ impl Scene {
             .position(|m| m.name == name)
             .expect("a checked scene's materials exist")
     }
+}
+
+/// The environment table, checked and its map loaded: a name pbrcheck knows, or a file beside
+/// the scene.
+fn environment(scene: &Path, e: &EnvironmentTable) -> Result<SceneEnvironment, String> {
+    if !ENVIRONMENT_SIZES.contains(&e.size) || !e.size.is_power_of_two() {
+        return Err(format!(
+            "environment size {}: a power of two from {} to {}",
+            e.size,
+            ENVIRONMENT_SIZES.start(),
+            ENVIRONMENT_SIZES.end()
+        ));
+    }
+    if !(e.intensity >= 0.0 && e.intensity.is_finite()) {
+        return Err(format!(
+            "environment intensity {}: finite and ≥ 0",
+            e.intensity
+        ));
+    }
+    let spec = if crate::environment::names().contains(&e.map.as_str()) {
+        e.map.clone()
+    } else {
+        let file = scene.parent().unwrap_or(Path::new("")).join(&e.map);
+        if !file.is_file() {
+            return Err(format!(
+                "environment map {:?}: no file {} and not one of {}",
+                e.map,
+                file.display(),
+                crate::environment::names().join(", ")
+            ));
+        }
+        file.display().to_string()
+    };
+    let loaded = crate::environment::load(&spec, e.size as usize)
+        .map_err(|err| format!("environment map {:?}: {err}", e.map))?;
+    Ok(SceneEnvironment {
+        map: e.map.clone(),
+        cube: Arc::new(loaded.cube),
+        intensity: e.intensity,
+        specular: e.specular,
+        background: e.background,
+        warnings: loaded.warnings,
+    })
 }
 
 fn locate(path: &Path, text: &str, offset: usize) -> Location {

@@ -51,7 +51,8 @@ pub fn truth_summary(r: &SceneRender) -> TruthSummary {
         ..TruthSummary::default()
     };
     let mut sum = 0.0;
-    for p in r.pixels.iter().flatten() {
+    // the background's truth is the map itself, the twin's value
+    for p in r.pixels.iter().flatten().filter(|p| !p.background) {
         let floor = truth_floor(p.white);
         let (e, significant) = relative_error(p.gpu, &p.truth, floor);
         if significant {
@@ -70,6 +71,57 @@ pub fn truth_summary(r: &SceneRender) -> TruthSummary {
         t.mean_relative_error = sum / t.significant as f64;
     }
     t
+}
+
+/// Rec. 709 luminance of linear RGB.
+fn luminance(c: [f64; 3]) -> f64 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
+/// One material's pixels against the truth: the mean luminance of each, the truth's standard
+/// error of that mean, and how far the GPU is from it, relative.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct MaterialSummary {
+    pub name: String,
+    pub pixels: usize,
+    pub gpu: f64,
+    pub truth: f64,
+    pub truth_std_error: f64,
+    pub relative_difference: f64,
+}
+
+/// Per material seen, in the scene's order: the GPU's and the truth's mean luminance over its
+/// pixels. In the white furnace, 1 − truth is the energy the BRDF loses, and GPU − truth what
+/// the split sum adds to that.
+pub fn material_summaries(scene: &Scene, r: &SceneRender) -> Vec<MaterialSummary> {
+    let mut sums = vec![(0usize, 0.0, 0.0, 0.0); scene.materials.len()];
+    for p in r.pixels.iter().flatten() {
+        if let Some(m) = p.material {
+            let s = &mut sums[m];
+            s.0 += 1;
+            s.1 += luminance(p.gpu.map(|c| c as f64));
+            s.2 += luminance(p.truth.radiance);
+            // the channels' errors are of one estimate: add them as correlated
+            s.3 += luminance(p.truth.std_error).powi(2);
+        }
+    }
+    scene
+        .materials
+        .iter()
+        .zip(sums)
+        .filter(|(_, s)| s.0 > 0)
+        .map(|(m, (n, g, t, v))| {
+            let (g, t) = (g / n as f64, t / n as f64);
+            MaterialSummary {
+                name: m.name.clone(),
+                pixels: n,
+                gpu: g,
+                truth: t,
+                truth_std_error: v.sqrt() / n as f64,
+                relative_difference: (g - t) / t.abs().max(f64::MIN_POSITIVE),
+            }
+        })
+        .collect()
 }
 
 /// The grey of a relative error on a log scale: black at 10⁻⁴ or less, white at 1 or more.
@@ -125,7 +177,9 @@ fn images(r: &SceneRender) -> Images {
         truth[i] = p.truth.radiance.map(|x| x as f32);
         truth_std_error[i] = p.truth.std_error.map(|x| x as f32);
         let (e, significant) = relative_error(p.gpu, &p.truth, truth_floor(p.white));
-        let c = if significant {
+        let c = if p.background {
+            BACKGROUND
+        } else if significant {
             log_grey(e)
         } else {
             NOT_SIGNIFICANT
@@ -198,12 +252,21 @@ pub fn summary(
     serde_json::json!({
         "tool": "pbrcheck",
         "version": env!("CARGO_PKG_VERSION"),
-        "format": 1,
+        "format": 2,
         "command": command,
         "scene": scene.path.display().to_string(),
         "size": [r.width, r.height],
         "effects": r.effects,
         "functions": r.functions,
+        "environment": scene.environment.as_ref().map(|e| serde_json::json!({
+            "map": e.map,
+            "intensity": e.intensity,
+            "face_width": e.cube.face_width(),
+            "specular": e.specular,
+            "background": e.background,
+        })),
+        "bakes": r.bakes,
+        "materials": material_summaries(scene, r),
         "pass": r.passed(),
         "stable": r.stable(),
         "pixels": r.counts(),
@@ -271,6 +334,73 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
     let rgb = |c: [u8; 3]| format!("rgb({},{},{})", c[0], c[1], c[2]);
     let layers = "<option value=gpu>GPU</option><option value=reference>reference</option>\
                   <option value=truth>truth</option>";
+    let environment = match &scene.environment {
+        Some(e) => {
+            let bakes: Vec<String> = r
+                .bakes
+                .iter()
+                .map(|b| {
+                    let from = if b.cached { "from the cache" } else { "baked" };
+                    format!("{} ({from}, {:.1} s)", escape(&b.what), b.seconds)
+                })
+                .collect();
+            format!(
+                "<p>Environment: {} × {}, resampled to {} px faces; specular fetched in the {} \
+                 direction{}. {}: {}. Its pixels have no stability domain: Vulkan lets a \
+                 filtered fetch blend with 4 bits, so none is held to f16 precision.</p>",
+                escape(&e.map),
+                e.intensity,
+                e.cube.face_width(),
+                match e.specular {
+                    super::file::SpecularFetch::Dominant => "dominant",
+                    super::file::SpecularFetch::Mirror => "mirror",
+                },
+                if e.background {
+                    "; drawn where no object is seen, each such pixel a case of \
+                     <code>shade_background</code>"
+                } else {
+                    ""
+                },
+                "Bakes",
+                bakes.join("; ")
+            )
+        }
+        None => String::new(),
+    };
+    let furnace = scene.environment.as_ref().filter(|e| e.map == "white");
+    let materials: String = material_summaries(scene, r)
+        .iter()
+        .map(|m| {
+            let lost = furnace.map_or(String::new(), |e| {
+                format!("<td>{:.4}</td>", 1.0 - m.truth / e.intensity as f64)
+            });
+            format!(
+                "<tr><td>{}</td><td>{}</td><td>{:.4}</td><td>{:.4} ± {:.1e}</td><td>{:+.2e}</td>{lost}</tr>",
+                escape(&m.name),
+                m.pixels,
+                m.gpu,
+                m.truth,
+                3.0 * m.truth_std_error,
+                m.relative_difference
+            )
+        })
+        .collect();
+    let materials = format!(
+        "<h2>Per material</h2><p>Mean luminance over each material's pixels (the truth ± three \
+         standard errors of its mean){}.</p><table><tr><th>material</th><th>pixels</th>\
+         <th>GPU</th><th>truth</th><th>(GPU − truth) / truth</th>{}</tr>{materials}</table>",
+        if furnace.is_some() {
+            "; in the white furnace an energy-conserving BRDF would reflect the environment's \
+             radiance, so 1 − truth / radiance is the energy the single-scattering model loses"
+        } else {
+            ""
+        },
+        if furnace.is_some() {
+            "<th>energy lost</th>"
+        } else {
+            ""
+        }
+    );
     format!(
         "<!doctype html><html><head><meta charset=\"utf-8\"><title>pbrcheck: {title}</title>\
          <style>{STYLE}</style></head><body>\
@@ -279,7 +409,7 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
          <code>shade_scene</code>: the GPU's value against the f32 envelope of its WGSL, the \
          WGSL's mathematics against the cpu_ref twins composed the same way. A pixel failing \
          conformance or correctness fails the scene; stability is judged where each light's \
-         domain allows and reported.</p>\
+         domain allows and reported.</p>{environment}\
          <table>{rows}</table><p>worst ULP error: {ulp:.1}</p>\
          <h2>GPU, reference and truth</h2>\
          <div class=toolbar><button data-mode=two-up>two-up</button>\
@@ -311,12 +441,14 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
          <span style=\"background:{corr}\"></span>correctness\
          <span style=\"background:{stab}\"></span>stability</figcaption></figure>\
          <h2>Against the ground truth</h2><p>The truth integrates the BRDF (Lambert and the \
-         GGX lobe) against each area light by Monte Carlo, {samples} samples per light and pixel \
-         (multiple importance sampling); a punctual light's term is exact. Lighting is direct \
+         GGX lobe) against each area light, and the GGX lobe and renormalized Burley against \
+         the environment's map itself (not its prefiltered mips), by Monte Carlo, {samples} \
+         samples per light and pixel (multiple importance sampling); a punctual light's term is \
+         exact. Lighting is direct \
          and unoccluded, as the real-time terms' is. Where the GPU differs from the truth by \
          more than three standard errors: mean relative error {mean:.2e}, largest {max:.2e} \
          ({sig} pixels); {not_sig} pixels within the truth's noise. The truth's largest \
-         relative standard error: {se:.2e}.</p>\
+         relative standard error: {se:.2e}.</p>{materials}\
          <p>Linear radiance: gpu.exr, reference.exr, truth.exr and truth_stderr.exr; the \
          previews at EV100 {ev}. The composed module: scene.wgsl; what the GPU ran: \
          compute.wgsl.</p><script src=\"pixels.js\"></script><script src=\"viewer.js\"></script>\
@@ -327,7 +459,8 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
         h = r.height,
         effects = r.effects.join(", "),
         rows = [
-            row("pixels that see an object", c.pixels),
+            row("pixels judged", c.pixels),
+            row("of them the background's", c.background),
             row(
                 "stability judged (every light's domain: ⟨n·l⟩ or its horizon)",
                 c.in_domain

@@ -54,6 +54,18 @@ pub fn camera_uniform(scene: &Scene) -> [f32; 20] {
     ]
 }
 
+/// The unit direction of the camera ray through pixel (x, y)'s centre, as the fragment stage
+/// forms it (gbuffer.wgsl), in f64 and rounded once: the background's input, exact as given.
+pub fn ray_direction(scene: &Scene, x: usize, y: usize) -> [f32; 3] {
+    let c = camera_uniform(scene).map(|v| v as f64);
+    let ndc_x = 2.0 * (x as f64 + 0.5) / c[16] - 1.0;
+    let ndc_y = 1.0 - 2.0 * (y as f64 + 0.5) / c[17];
+    let d: [f64; 3] =
+        std::array::from_fn(|i| c[12 + i] + ndc_x * c[7] * c[4 + i] + ndc_y * c[11] * c[8 + i]);
+    let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+    d.map(|v| (v / l) as f32)
+}
+
 const FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba32Float;
 
 /// gbuffer.wgsl's `Object`: five vec4s.

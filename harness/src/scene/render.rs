@@ -10,29 +10,38 @@
 //! functions it reaches in the call graph (shader::prune); every other function is blanked.
 
 use super::compose::{
-    cone_names, cone_stable, cosine_name, cosines_wgsl, light_terms, shade_twin, shade_wgsl, white,
-    LightTerm, SHADE, SHADE_INPUTS,
+    cone_names, cone_stable, cosine_name, cosines_wgsl, environment_term, light_terms, shade_twin,
+    shade_wgsl, white, EnvironmentTerm, LightTerm, BACKGROUND, SHADE, SHADE_INPUTS,
 };
 use super::file::Scene;
-use super::raster::{rasterize, GBuffer};
-use super::truth::{truth, Estimate};
-use crate::check::{interpret, judge, Verdict, CPU_CHUNK};
+use super::raster::{rasterize, ray_direction, GBuffer};
+use super::truth::{truth, EnvironmentTruth, Estimate};
+use crate::bake::{bake_dfg, prefilter_cached, DfgAxis, DFG_BAKE_SAMPLES};
+use crate::check::cpu_side::{interpret_with, sampled_interval};
+use crate::check::{judge, Verdict, CPU_CHUNK, VULKAN_MINIMUM_FILTER_PRECISION};
+use crate::gpu::texture::{Bound, CubeTexture, Uploaded};
 use crate::gpu::wrapper::compile_wrapper;
 use crate::gpu::Gpu;
-use crate::kernel::HALF_FLOAT_BUDGET;
+use crate::kernel::{Textures, HALF_FLOAT_BUDGET};
 use crate::shader::prune::{prune, pruned, readable};
 use crate::shader::{Program, Source};
 use crate::Error;
 use rayon::prelude::*;
+use wgsl_cpu::interp::Resources;
 use wgsl_cpu::{Envelope, Interval, Real};
 
-/// One pixel that sees an object: where it is, its inputs, and what each side gave.
+/// One pixel that sees an object, or the environment behind them: where it is, its inputs, and
+/// what each side gave.
 #[derive(Clone, Debug, serde::Serialize)]
 pub struct Pixel {
     pub x: usize,
     pub y: usize,
+    /// Whether the pixel sees the environment, not an object: a case of `shade_background`.
+    pub background: bool,
+    /// The material the pixel sees (its index in the scene's), None for the background.
+    pub material: Option<usize>,
     /// `shade_scene`'s arguments: n, v, p, base_color, metallic, perceptual_roughness,
-    /// reflectance.
+    /// reflectance; or `shade_background`'s, the ray's direction d.
     pub inputs: Vec<f32>,
     pub gpu: [f32; 3],
     pub envelope: [(f64, f64); 3],
@@ -48,8 +57,10 @@ pub struct Pixel {
 pub struct SceneRender {
     pub width: usize,
     pub height: usize,
-    /// The kernels `shade_scene` calls: the effects this scene needs.
+    /// The kernels `shade_scene` (and `shade_background`) call: the effects this scene needs.
     pub effects: Vec<&'static str>,
+    /// What was baked for the scene's environment (nothing without one).
+    pub bakes: Vec<BakeUse>,
     /// Every function of the composed module: `shade_scene`, what it calls, directly or not.
     pub functions: Vec<String>,
     /// The composed module, as a file to read or lift: the library's functions `shade_scene`
@@ -61,8 +72,17 @@ pub struct SceneRender {
     pub samples: usize,
     /// How long each renderer took.
     pub timings: Timings,
-    /// Per pixel, top row first; `None` where no object is seen (radiance 0 on both sides).
+    /// Per pixel, top row first; `None` where no object is seen and no environment is drawn
+    /// (radiance 0 on both sides).
     pub pixels: Vec<Option<Pixel>>,
+}
+
+/// One bake a scene used: what it is, whether it came from the cache, and its wall time.
+#[derive(Clone, Debug, serde::Serialize)]
+pub struct BakeUse {
+    pub what: String,
+    pub cached: bool,
+    pub seconds: f64,
 }
 
 /// Wall times of a render, in seconds: the G-buffer (draw and read back), the GPU's shading
@@ -78,7 +98,10 @@ pub struct Timings {
 /// Counts of the verdicts over the pixels that see an object.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
 pub struct PixelCounts {
+    /// Every pixel judged: those that see an object and those of the background.
     pub pixels: usize,
+    /// Of them, the background's.
+    pub background: usize,
     /// Where stability is judged: every light's cosine keeps its share of the budget
     /// (`compose::cosine_stable`).
     pub in_domain: usize,
@@ -96,6 +119,7 @@ impl SceneRender {
         for p in self.pixels.iter().flatten() {
             let v = &p.verdict;
             c.pixels += 1;
+            c.background += p.background as usize;
             c.in_domain += v.in_domain as usize;
             c.judged += v.judged as usize;
             c.conformance_failures += (v.judged && !v.conformance) as usize;
@@ -137,9 +161,10 @@ impl SceneRender {
     }
 }
 
-/// The names of the kernels the lights call, once each.
-fn effects(terms: &[LightTerm]) -> Vec<&'static str> {
+/// The names of the kernels the lights and the environment call, once each.
+fn effects(terms: &[LightTerm], env: Option<&EnvironmentTerm>) -> Vec<&'static str> {
     let mut e: Vec<&'static str> = terms.iter().flat_map(LightTerm::kernels).collect();
+    e.extend(env.iter().flat_map(|e| e.kernels()));
     e.sort();
     e.dedup();
     e
@@ -167,6 +192,7 @@ fn inputs(scene: &Scene, g: &GBuffer) -> Vec<(usize, Vec<f32>)> {
 /// A scene's shading, composed: its lights' terms and the module with only what they need.
 pub struct Composed {
     pub terms: Vec<LightTerm>,
+    pub environment: Option<EnvironmentTerm>,
     /// `shade_scene`, each light's `scene_cosine_k` and what they call (shader::prune).
     pub program: Program,
     /// The module as a file to read or lift: `shade_scene`, the library functions it needs,
@@ -180,19 +206,28 @@ pub struct Composed {
 /// function they do not reach blanked.
 pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
     let terms = light_terms(scene);
+    let environment = environment_term(scene);
+    let env = environment.as_ref();
+    let background = env.filter(|e| e.background);
+    let mut text = shade_wgsl(scene, &terms, env) + &cosines_wgsl(&terms);
+    if let Some(e) = background {
+        text += &e.background_wgsl();
+    }
     let mut source = library.clone();
-    source.push(
-        format!("{} (composed)", scene.path.display()),
-        &(shade_wgsl(scene, &terms) + &cosines_wgsl(&terms)),
-    );
+    source.push(format!("{} (composed)", scene.path.display()), &text);
     let whole = Program::compile(source)
-        .map_err(|e| missing_functions(library, scene, &terms).unwrap_or(e))?;
-    let mut roots = vec![SHADE.to_string()];
+        .map_err(|e| missing_functions(library, scene, &terms, env).unwrap_or(e))?;
+    let shown: &[&str] = if background.is_some() {
+        &[SHADE, BACKGROUND]
+    } else {
+        &[SHADE]
+    };
+    let mut roots: Vec<String> = shown.iter().map(|s| s.to_string()).collect();
     roots.extend((0..terms.len()).map(cosine_name));
     roots.extend(cone_names(&terms));
     let roots: Vec<&str> = roots.iter().map(String::as_str).collect();
     let program = prune(&whole, &roots)?;
-    let module = readable(&pruned(&whole, &[SHADE])?);
+    let module = readable(&pruned(&whole, shown)?);
     let functions = program
         .module
         .functions
@@ -201,6 +236,7 @@ pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
         .collect();
     Ok(Composed {
         terms,
+        environment,
         program,
         module,
         functions,
@@ -210,10 +246,15 @@ pub fn compose(library: &Source, scene: &Scene) -> Result<Composed, Error> {
 /// Why composing `scene` from `library` failed, when the library lacks a function
 /// `shade_scene` calls: the scene, the functions and the files, rather than naga's error in the
 /// generated text. None when it has them all (the error is then the composed text's own).
-fn missing_functions(library: &Source, scene: &Scene, terms: &[LightTerm]) -> Option<Error> {
+fn missing_functions(
+    library: &Source,
+    scene: &Scene,
+    terms: &[LightTerm],
+    env: Option<&EnvironmentTerm>,
+) -> Option<Error> {
     let lib = Program::compile(library.clone()).ok()?;
-    let mut needed = effects(terms);
-    if terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
+    let mut needed = effects(terms, env);
+    if env.is_some() || terms.iter().any(|t| matches!(t, LightTerm::Area(_))) {
         needed.extend(["f0_from_reflectance", "f90_micro_occlusion", "Fd_Lambert"]);
     }
     let missing: Vec<&str> = needed
@@ -225,20 +266,119 @@ fn missing_functions(library: &Source, scene: &Scene, terms: &[LightTerm]) -> Op
     }
     let files: Vec<String> = library.files().map(|f| f.display().to_string()).collect();
     Some(Error::input(format!(
-        "{}: its lights need {}, which {} do not define (the shipped library's shaders/ does: \
+        "{}: its {} need {}, which {} do not define (the shipped library's shaders/ does: \
          add the files that define them, or leave out --shader to use it)",
         scene.path.display(),
+        if env.is_some() {
+            "lights and environment"
+        } else {
+            "lights"
+        },
         missing.join(", "),
         files.join(", ")
     )))
 }
 
+/// A pixel's verdicts: the GPU's value against the envelope of its WGSL and that WGSL's
+/// mathematics against the twin, with the envelope's ends per channel.
+fn judge_pixel(
+    gpu: [f32; 3],
+    envelope: &[Envelope],
+    math: &[Interval],
+    reference: &[Interval],
+    value: [f64; 3],
+    in_domain: bool,
+    white: f64,
+) -> (Verdict, [(f64, f64); 3]) {
+    let verdict = judge(
+        &gpu,
+        envelope,
+        math,
+        reference,
+        &value,
+        HALF_FLOAT_BUDGET,
+        in_domain,
+        white,
+        false,
+    );
+    let ends = [0, 1, 2].map(|c| (envelope[c].lo, envelope[c].hi));
+    (verdict, ends)
+}
+
 /// The seed of the ground truth's streams.
 pub const TRUTH_SEED: u64 = 1;
 
+/// The prefiltered radiance's GGX samples per texel, as `pbrcheck bake` and `bench ibl` bake.
+pub const PREFILTER_SAMPLES: u32 = 1024;
+
+/// The DFG table's size, as `pbrcheck bake` and `bench ibl` bake it (so the cache serves all).
+pub const DFG_SIZE: usize = 128;
+
+/// A scene's environment on both sides: the split sum's textures (the prefiltered mips and the
+/// DFG table) and the map itself for the background, on the CPU and uploaded.
+struct Baked {
+    shade: Textures,
+    shade_gpu: Uploaded,
+    background: Option<CubeTexture>,
+    uses: Vec<BakeUse>,
+}
+
+/// Bake what `scene`'s environment needs, on the GPU from the shipped library (or read it
+/// from the cache); None without an environment: a scene without one bakes nothing.
+fn bake(gpu: &Gpu, scene: &Scene, progress: &dyn Fn(&str)) -> Result<Option<Baked>, Error> {
+    let Some(e) = &scene.environment else {
+        return Ok(None);
+    };
+    let program = Program::compile(Source::shipped())?;
+    let width = e.cube.face_width();
+    let levels = crate::study::ibl::levels_for(width);
+    progress("baking the prefiltered radiance");
+    let clock = std::time::Instant::now();
+    let (ld, ld_hit) = prefilter_cached(gpu, &program, &e.cube, levels, PREFILTER_SAMPLES)?;
+    let mut uses = vec![BakeUse {
+        what: format!(
+            "prefiltered radiance of {}: {levels} levels of {width} px faces, \
+             {PREFILTER_SAMPLES} samples a texel",
+            e.map
+        ),
+        cached: ld_hit,
+        seconds: clock.elapsed().as_secs_f64(),
+    }];
+    progress("baking the DFG table");
+    let clock = std::time::Instant::now();
+    let (dfg, dfg_hit) = bake_dfg(
+        gpu,
+        &program,
+        DFG_SIZE,
+        DfgAxis::Roughness,
+        DFG_BAKE_SAMPLES,
+    )?;
+    uses.push(BakeUse {
+        what: format!("DFG table: {DFG_SIZE}², {DFG_BAKE_SAMPLES} samples a texel"),
+        cached: dfg_hit,
+        seconds: clock.elapsed().as_secs_f64(),
+    });
+    let shade = Textures {
+        cube: ld,
+        table: Some(dfg.texture()),
+    };
+    let shade_gpu = gpu.upload(&shade)?;
+    let background = if e.background {
+        Some(gpu.upload_cube(&e.cube)?)
+    } else {
+        None
+    };
+    Ok(Some(Baked {
+        shade,
+        shade_gpu,
+        background,
+        uses,
+    }))
+}
+
 /// Render `scene` with `library` (the shipped shaders or the user's), judge every pixel, and
-/// integrate the truth with `samples` iterations per area light and pixel; `progress` hears
-/// what is being done.
+/// integrate the truth with `samples` iterations per area light (and environment) and pixel;
+/// `progress` hears what is being done.
 pub fn render(
     gpu: &Gpu,
     library: &Source,
@@ -248,10 +388,12 @@ pub fn render(
 ) -> Result<SceneRender, Error> {
     let Composed {
         terms,
+        environment,
         program,
         module,
         functions,
     } = compose(library, scene)?;
+    let env = environment.as_ref();
     let composed = |name: &str| {
         program
             .reflect(name)
@@ -265,6 +407,12 @@ pub fn render(
         .iter()
         .map(|name| composed(name))
         .collect::<Result<Vec<_>, _>>()?;
+    let baked = bake(gpu, scene, progress)?;
+    let precision = gpu
+        .filter_precision
+        .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
+    let resources = baked.as_ref().map(|b| b.shade.resources(precision));
+    let bound = baked.as_ref().map_or(Bound::NONE, |b| b.shade_gpu.bound());
     progress("G-buffer");
     let clock = std::time::Instant::now();
     let g = rasterize(gpu, scene)?;
@@ -278,9 +426,9 @@ pub fn render(
     let out = if n == 0 {
         vec![]
     } else {
-        gpu.run(&kernel, &args, n)
+        gpu.run_with(&kernel, &args, n, &bound)
     };
-    let shade_s = clock.elapsed().as_secs_f64();
+    let mut shade_s = clock.elapsed().as_secs_f64();
     progress("the CPU reference");
     let clock = std::time::Instant::now();
     let judged: Vec<Result<Vec<Pixel>, Error>> = cases
@@ -290,23 +438,26 @@ pub fn render(
             let m = chunk.len();
             let start = k * CPU_CHUNK;
             let a = &args[start * SHADE_INPUTS..(start + m) * SHADE_INPUTS];
-            let env = interpret::<Envelope>(&program, &reflected, a, m)?;
-            let math = interpret::<Interval>(&program, &reflected, a, m)?;
+            let r = resources.as_ref();
+            let env_values = interpret_with::<Envelope>(&program, &reflected, a, m, r)?;
+            let math = interpret_with::<Interval>(&program, &reflected, a, m, r)?;
             // each light's cosine at each pixel: (n, p)
             let np: Vec<f32> = chunk
                 .iter()
                 .flat_map(|(_, x)| [x[0], x[1], x[2], x[6], x[7], x[8]])
                 .collect();
-            let mut stable = vec![true; m];
+            // a filtered fetch is held to no f16 precision (kernel/ibl.rs, FILTERED): with an
+            // environment no pixel is in a stability domain
+            let mut stable = vec![env.is_none(); m];
             for (c, t) in cosines.iter().zip(&terms) {
-                let e = interpret::<Envelope>(&program, c, &np, m)?;
+                let e = interpret_with::<Envelope>(&program, c, &np, m, None)?;
                 for (s, e) in stable.iter_mut().zip(&e) {
                     *s &= t.stable(e.lo, e.hi);
                 }
             }
             let p: Vec<f32> = chunk.iter().flat_map(|(_, x)| [x[6], x[7], x[8]]).collect();
             for c in &cones {
-                let e = interpret::<Envelope>(&program, c, &p, m)?;
+                let e = interpret_with::<Envelope>(&program, c, &p, m, None)?;
                 for (s, e) in stable.iter_mut().zip(&e) {
                     *s &= cone_stable(e.lo, e.hi);
                 }
@@ -318,29 +469,31 @@ pub fn render(
                     let gpu_px = [0, 1, 2].map(|c| out[(start + j) * 3 + c]);
                     let xi: Vec<Interval> = x.iter().map(|&v| Interval::from_f32(v)).collect();
                     let xf: Vec<f64> = x.iter().map(|&v| v as f64).collect();
-                    let r = shade_twin(&terms, &xi).to_array();
-                    let rv = shade_twin(&terms, &xf).to_array();
-                    let e = &env[j * 3..j * 3 + 3];
+                    let mut r = shade_twin(&terms, &xi).to_array();
+                    let mut rv = shade_twin(&terms, &xf).to_array();
+                    let mut white = white(&terms, [x[6], x[7], x[8]]);
+                    if let (Some(e), Some(b)) = (env, &baked) {
+                        let table = b.shade.table.as_ref().expect("the DFG table");
+                        let ibl = e.twin(&b.shade.cube, table, &xf);
+                        let pad = sampled_interval(&ibl);
+                        for c in 0..3 {
+                            r[c] = r[c] + pad[c];
+                            rv[c] += ibl[c];
+                        }
+                        white += e.white();
+                    }
+                    let e = &env_values[j * 3..j * 3 + 3];
                     let ma = &math[j * 3..j * 3 + 3];
-                    let white = white(&terms, [x[6], x[7], x[8]]);
                     let in_domain = stable[j];
-                    let verdict = judge(
-                        &gpu_px,
-                        e,
-                        ma,
-                        &r,
-                        &rv,
-                        HALF_FLOAT_BUDGET,
-                        in_domain,
-                        white,
-                        false,
-                    );
+                    let (verdict, envelope) = judge_pixel(gpu_px, e, ma, &r, rv, in_domain, white);
                     Pixel {
                         x: i % g.width,
                         y: i / g.width,
+                        background: false,
+                        material: g.texels[*i].map(|t| t.material),
                         inputs: x.clone(),
                         gpu: gpu_px,
-                        envelope: [0, 1, 2].map(|c| (e[c].lo, e[c].hi)),
+                        envelope,
                         reference: rv,
                         verdict,
                         truth: Estimate::default(),
@@ -357,12 +510,38 @@ pub fn render(
             pixels[i] = Some(p);
         }
     }
+    if let (
+        Some(e),
+        Some(Baked {
+            background: Some(texture),
+            ..
+        }),
+    ) = (env.filter(|e| e.background), &baked)
+    {
+        let cube = &scene.environment.as_ref().expect("an environment").cube;
+        let (background, s) = shade_background(gpu, &program, scene, &g, e, cube, texture)?;
+        shade_s += s;
+        for p in background {
+            let i = p.y * g.width + p.x;
+            pixels[i] = Some(p);
+        }
+    }
     let reference_s = clock.elapsed().as_secs_f64();
     progress(&format!("the truth ({samples} samples per area light)"));
     let clock = std::time::Instant::now();
+    let env_truth = env
+        .zip(scene.environment.as_ref())
+        .map(|(t, e)| EnvironmentTruth::new(&e.cube, t.intensity));
     pixels.par_iter_mut().enumerate().for_each(|(i, p)| {
-        if let Some(p) = p {
-            p.truth = truth(&terms, i, &p.inputs, samples, TRUTH_SEED);
+        if let Some(p) = p.as_mut().filter(|p| !p.background) {
+            p.truth = truth(
+                &terms,
+                env_truth.as_ref(),
+                i,
+                &p.inputs,
+                samples,
+                TRUTH_SEED,
+            );
         }
     });
     let timings = Timings {
@@ -375,11 +554,99 @@ pub fn render(
         timings,
         width: g.width,
         height: g.height,
-        effects: effects(&terms),
+        effects: effects(&terms, env),
+        bakes: baked.map(|b| b.uses).unwrap_or_default(),
         functions,
         module,
         wgsl,
         samples,
         pixels,
     })
+}
+
+/// The pixels that see no object, shaded by `shade_background` on the GPU and judged on the
+/// CPU like the others; their truth is the map's radiance itself (the twin, exact). Also the
+/// GPU's wall time.
+fn shade_background(
+    gpu: &Gpu,
+    program: &Program,
+    scene: &Scene,
+    g: &GBuffer,
+    e: &EnvironmentTerm,
+    cube: &wgsl_cpu::texture::cubemap::Cubemap,
+    texture: &CubeTexture,
+) -> Result<(Vec<Pixel>, f64), Error> {
+    let reflected = program
+        .reflect(BACKGROUND)
+        .ok_or_else(|| Error::Internal(format!("{BACKGROUND} is not in the composed module")))?;
+    let misses: Vec<usize> = (0..g.texels.len())
+        .filter(|&i| g.texels[i].is_none())
+        .collect();
+    let args: Vec<f32> = misses
+        .iter()
+        .flat_map(|&i| ray_direction(scene, i % g.width, i / g.width))
+        .collect();
+    let n = misses.len();
+    if n == 0 {
+        return Ok((vec![], 0.0));
+    }
+    let (kernel, _) = compile_wrapper(program, &reflected, BACKGROUND, gpu)?;
+    let clock = std::time::Instant::now();
+    let out = gpu.run_with(&kernel, &args, n, &Bound::cube(texture));
+    let seconds = clock.elapsed().as_secs_f64();
+    let precision = gpu
+        .filter_precision
+        .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
+    let resources = Resources {
+        cubes: vec![cube],
+        planes: vec![],
+        filter_precision: precision,
+    };
+    let white = e.white();
+    let judged: Vec<Result<Vec<Pixel>, Error>> = misses
+        .par_chunks(CPU_CHUNK)
+        .enumerate()
+        .map(|(k, chunk)| {
+            let m = chunk.len();
+            let start = k * CPU_CHUNK;
+            let a = &args[start * 3..(start + m) * 3];
+            let r = Some(&resources);
+            let env_values = interpret_with::<Envelope>(program, &reflected, a, m, r)?;
+            let math = interpret_with::<Interval>(program, &reflected, a, m, r)?;
+            Ok(chunk
+                .iter()
+                .enumerate()
+                .map(|(j, &i)| {
+                    let d = &a[3 * j..3 * j + 3];
+                    let gpu_px = [0, 1, 2].map(|c| out[(start + j) * 3 + c]);
+                    let rv = e.background_twin(cube, [0, 1, 2].map(|c| d[c] as f64));
+                    let ri = sampled_interval(&rv);
+                    let ev = &env_values[j * 3..j * 3 + 3];
+                    let ma = &math[j * 3..j * 3 + 3];
+                    let (verdict, envelope) = judge_pixel(gpu_px, ev, ma, &ri, rv, false, white);
+                    Pixel {
+                        x: i % g.width,
+                        y: i / g.width,
+                        background: true,
+                        material: None,
+                        inputs: d.to_vec(),
+                        gpu: gpu_px,
+                        envelope,
+                        reference: rv,
+                        verdict,
+                        truth: Estimate {
+                            radiance: rv,
+                            std_error: [0.0; 3],
+                        },
+                        white,
+                    }
+                })
+                .collect())
+        })
+        .collect();
+    let mut pixels = Vec::with_capacity(n);
+    for chunk in judged {
+        pixels.extend(chunk?);
+    }
+    Ok((pixels, seconds))
 }

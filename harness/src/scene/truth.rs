@@ -4,14 +4,36 @@
 //! over the directions that see it, by multiple importance sampling of the light and the BRDF
 //! (cpu_ref::truth::lights), seeded per pixel and light, with its standard error. The BRDF is
 //! the one the real-time terms integrate, Lambert plus the GGX lobe (area.rs); lighting is
-//! direct and unoccluded, as theirs is.
+//! direct and unoccluded, as theirs is. An environment's is ∫ L f ⟨n·l⟩ dl over the map itself
+//! (its level 0, not the prefiltered mips the split sum reads), the GGX lobe and renormalized
+//! Burley as the split sum's terms stand for them, by multiple importance sampling of the map
+//! and the lobe (cpu_ref::truth::environment).
 
 use super::area::AreaLight;
 use super::compose::{lobes, shade_twin, LightTerm};
 use cpu_ref::brdf::MIN_PERCEPTUAL_ROUGHNESS;
+use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::lights::{reflected_luminance, specular_lobe, BrdfSampling, Strategy};
 use cpu_ref::truth::sampling::frame;
+use wgsl_cpu::texture::cubemap::Cubemap;
 use wgsl_cpu::Vec3;
+
+/// An environment as the truth integrates it: the map, its sampling table and its intensity.
+pub struct EnvironmentTruth<'a> {
+    cube: &'a Cubemap,
+    sampler: EnvironmentSampler,
+    intensity: f64,
+}
+
+impl<'a> EnvironmentTruth<'a> {
+    pub fn new(cube: &'a Cubemap, intensity: f32) -> Self {
+        EnvironmentTruth {
+            cube,
+            sampler: EnvironmentSampler::new(cube),
+            intensity: intensity as f64,
+        }
+    }
+}
 
 /// One pixel's truth: radiance per channel and its standard error.
 #[derive(Clone, Copy, Debug, Default, serde::Serialize)]
@@ -27,11 +49,25 @@ fn stream(seed: u64, i: usize, k: usize) -> u64 {
 }
 
 /// The truth at pixel `i`, whose `shade_scene` inputs are `x`, from `samples` iterations of
-/// each area light's estimator.
-pub fn truth(terms: &[LightTerm], i: usize, x: &[f32], samples: usize, seed: u64) -> Estimate {
+/// each area light's estimator and of the environment's.
+pub fn truth(
+    terms: &[LightTerm],
+    env: Option<&EnvironmentTruth>,
+    i: usize,
+    x: &[f32],
+    samples: usize,
+    seed: u64,
+) -> Estimate {
     let xf: Vec<f64> = x.iter().map(|&v| v as f64).collect();
     let mut out = Estimate::default();
     let mut variance = [0.0; 3];
+    if let Some(e) = env {
+        let (value, err) = environment(e, &xf, samples, stream(seed, i, terms.len()));
+        for c in 0..3 {
+            out.radiance[c] += value[c];
+            variance[c] += err[c] * err[c];
+        }
+    }
     for (k, t) in terms.iter().enumerate() {
         let (value, err) = match t {
             LightTerm::Area(a) => area(a, &xf, samples, stream(seed, i, k)),
@@ -96,6 +132,48 @@ fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64;
     (
         [0, 1, 2].map(|c| e.value[c] * color[c]),
         [0, 1, 2].map(|c| e.std_error[c] * color[c]),
+    )
+}
+
+/// ∫ L f ⟨n·l⟩ dl of the environment at the pixel with inputs `x`: the GGX lobe's and
+/// renormalized Burley's, each by its own estimator (two streams from `seed`). Roughness is
+/// clamped as brdf_standard clamps it: a mirror's lobe has no density to sample.
+fn environment(e: &EnvironmentTruth, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64; 3]) {
+    let unit = |i: usize| {
+        let a = [x[i], x[i + 1], x[i + 2]];
+        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+        a.map(|c| c / l)
+    };
+    let (n, v) = (unit(0), unit(3));
+    let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
+    let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
+    let (diffuse_color, f0, f90) = lobes(Vec3::new(x[9], x[10], x[11]), metallic, reflectance);
+    let s = specular_radiance(
+        e.cube,
+        &e.sampler,
+        n,
+        v,
+        f0.to_array(),
+        f90,
+        r,
+        samples,
+        seed,
+    );
+    let d = diffuse_radiance(
+        e.cube,
+        &e.sampler,
+        n,
+        v,
+        roughness,
+        false,
+        samples,
+        seed ^ 1,
+    );
+    let c = diffuse_color.to_array();
+    let k = e.intensity;
+    (
+        [0, 1, 2].map(|i| k * (s.value[i] + c[i] * d.value[i])),
+        [0, 1, 2].map(|i| k * (s.std_error[i].hypot(c[i] * d.std_error[i]))),
     )
 }
 
