@@ -179,6 +179,9 @@ pub fn load_scenes(paths: &[PathBuf], size: Option<&[usize]>) -> Result<Vec<Scen
                 }
                 scene.camera.size = [w as u32, h as u32];
             }
+            for w in &scene.warnings {
+                eprintln!("warning: {}: {w}", f.display());
+            }
             Ok(scene)
         })
         .collect()

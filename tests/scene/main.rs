@@ -9,6 +9,7 @@ mod browser;
 #[path = "../common/mod.rs"]
 mod common;
 mod environment;
+mod gltf;
 
 use harness::scene::{compose, render, Scene};
 use harness::shader::{mutated_library, Source};

@@ -22,6 +22,25 @@ pub struct Scene {
     pub boxes: Vec<Cuboid>,
     pub lights: Vec<Light>,
     pub environment: Option<SceneEnvironment>,
+    /// The triangles of the glTF assets the scene places, in world space.
+    pub triangles: Vec<super::gltf::Triangle>,
+    /// What loading left out or changed (an asset's textures, a map's negative texels, ...).
+    pub warnings: Vec<String>,
+}
+
+/// A glTF 2.0 asset (.gltf or .glb, relative to the scene file) placed in the scene: its nodes
+/// scaled by `scale`, then moved by `translation`; its KHR_lights_punctual lights join the
+/// scene's unless `lights = false`.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+struct GltfTable {
+    file: String,
+    #[serde(default)]
+    translation: [f32; 3],
+    #[serde(default = "one")]
+    scale: f32,
+    #[serde(default = "yes")]
+    lights: bool,
 }
 
 /// Where the split sum fetches prefiltered radiance: in Frostbite's dominant direction
@@ -336,6 +355,8 @@ struct SceneFile {
     #[serde(default)]
     sweep: Vec<Spanned<Sweep>>,
     environment: Option<Spanned<EnvironmentTable>>,
+    #[serde(default)]
+    gltf: Vec<Spanned<GltfTable>>,
 }
 
 /// The most pixels a scene renders: each is a case the CPU interprets twice (about 10⁶ a
@@ -648,15 +669,51 @@ impl Scene {
             Some(e) => Some(environment(path, e.get_ref()).map_err(|m| fail(e.span().start, m))?),
             None => None,
         };
+        let mut warnings: Vec<String> = environment
+            .iter()
+            .flat_map(|e: &SceneEnvironment| e.warnings.clone())
+            .collect();
+        let mut triangles = Vec::new();
+        for g in &file.gltf {
+            let s = g.span().start;
+            let g = g.get_ref();
+            if !(finite(g.translation) && size(g.scale)) {
+                return Err(fail(
+                    s,
+                    "gltf: a finite translation and a positive scale".into(),
+                ));
+            }
+            let asset_path = path.parent().unwrap_or(Path::new("")).join(&g.file);
+            let placement = super::gltf::Placement {
+                translation: g.translation,
+                scale: g.scale,
+            };
+            let asset = super::gltf::load(&asset_path, placement, materials.len())
+                .map_err(|m| fail(s, format!("{}: {m}", asset_path.display())))?;
+            for m in &asset.materials {
+                if materials.iter().any(|o: &Material| o.name == m.name) {
+                    return Err(fail(s, format!("material {:?} defined twice", m.name)));
+                }
+            }
+            materials.extend(asset.materials);
+            triangles.extend(asset.triangles);
+            if g.lights {
+                lights.extend(asset.lights);
+            }
+            warnings.extend(asset.warnings);
+        }
         if spheres.is_empty()
             && planes.is_empty()
             && disks.is_empty()
             && rectangles.is_empty()
             && boxes.is_empty()
+            && triangles.is_empty()
         {
             return Err(fail(
                 0,
-                "the scene has no object: no sphere, plane, disk, rectangle, box or sweep".into(),
+                "the scene has no object: no sphere, plane, disk, rectangle, box, sweep or \
+                 glTF triangle"
+                    .into(),
             ));
         }
         Ok(Scene {
@@ -670,6 +727,8 @@ impl Scene {
             boxes,
             lights,
             environment,
+            triangles,
+            warnings,
         })
     }
 

@@ -1,7 +1,9 @@
 // pbrcheck's G-buffer pass: each object is rasterized (a plane as a full-screen triangle, every
 // other object as the cube that bounds its bounding sphere) and ray cast in the fragment stage,
-// so that a sphere is exact, not a tessellation; the depth test keeps the nearest hit. Per
-// pixel: the hit point, the normal and the material, and the view vector.
+// so that a sphere is exact, not a tessellation; the depth test keeps the nearest hit. A glTF
+// mesh's triangles are rasterized as themselves, and each fragment's ray cast against its
+// triangle's plane, so that its depth is the same ray distance. Per pixel: the hit point, the
+// normal and the material, and the view vector.
 
 struct Camera {
     eye: vec4<f32>,
@@ -25,8 +27,20 @@ struct Object {
     e: vec4<f32>,
 }
 
+// a glTF triangle in world space: its corners (the material's index in p0.w) and the normal
+// at each
+struct Triangle {
+    p0: vec4<f32>,
+    p1: vec4<f32>,
+    p2: vec4<f32>,
+    n0: vec4<f32>,
+    n1: vec4<f32>,
+    n2: vec4<f32>,
+}
+
 @group(0) @binding(0) var<uniform> camera: Camera;
 @group(0) @binding(1) var<storage, read> objects: array<Object>;
+@group(0) @binding(2) var<storage, read> triangles: array<Triangle>;
 
 struct Varying {
     @builtin(position) position: vec4<f32>,
@@ -57,12 +71,64 @@ fn vs(@builtin(vertex_index) k: u32, @builtin(instance_index) o: u32) -> Varying
         return out;
     }
     // a little larger than the bounding sphere's cube, so that no edge pixel is lost
-    let q = object.a.xyz + corner(CUBE[k]) * object.a.w * 1.01;
+    out.position = clip(object.a.xyz + corner(CUBE[k]) * object.a.w * 1.01);
+    return out;
+}
+
+// a world-space point in clip space: the pinhole's projection, depth left to the fragment stage
+fn clip(q: vec3<f32>) -> vec4<f32> {
     let rel = q - camera.eye.xyz;
     let z = dot(rel, camera.forward.xyz);
     let x = dot(rel, camera.right.xyz) / camera.right.w;
     let y = dot(rel, camera.up.xyz) / camera.up.w;
-    out.position = vec4<f32>(x, y, 0.0, z);
+    return vec4<f32>(x, y, 0.0, z);
+}
+
+// the unit direction of the camera ray through a fragment
+fn ray(position: vec4<f32>) -> vec3<f32> {
+    let ndc = vec2<f32>(2.0 * position.x / camera.size.x - 1.0, 1.0 - 2.0 * position.y / camera.size.y);
+    return normalize(camera.forward.xyz + ndc.x * camera.right.w * camera.right.xyz + ndc.y * camera.up.w * camera.up.xyz);
+}
+
+@vertex
+fn vs_triangle(@builtin(vertex_index) k: u32, @builtin(instance_index) o: u32) -> Varying {
+    let t = triangles[o];
+    var out: Varying;
+    out.object = o;
+    out.position = clip(select(select(t.p2.xyz, t.p1.xyz, k == 1u), t.p0.xyz, k == 0u));
+    return out;
+}
+
+// The ray's hit on the triangle's plane (Möller & Trumbore 1997), its barycentric coordinates
+// clamped to the triangle (the rasterizer decided coverage), the normal interpolated there and
+// turned toward the viewer, whichever side is seen.
+@fragment
+fn fs_triangle(in: Varying) -> GBuffer {
+    let tri = triangles[in.object];
+    let d = ray(in.position);
+    let eye = camera.eye.xyz;
+    let e1 = tri.p1.xyz - tri.p0.xyz;
+    let e2 = tri.p2.xyz - tri.p0.xyz;
+    let pv = cross(d, e2);
+    let det = dot(e1, pv);
+    if (abs(det) < 1e-30) {
+        discard;
+    }
+    let tv = eye - tri.p0.xyz;
+    let qv = cross(tv, e1);
+    let t = dot(e2, qv) / det;
+    if (!(t > 0.0) || t > 1e30) {
+        discard;
+    }
+    let u = clamp(dot(tv, pv) / det, 0.0, 1.0);
+    let v = clamp(dot(d, qv) / det, 0.0, 1.0 - u);
+    var n = normalize((1.0 - u - v) * tri.n0.xyz + u * tri.n1.xyz + v * tri.n2.xyz);
+    n = select(n, -n, dot(n, d) > 0.0);
+    var out: GBuffer;
+    out.position = vec4<f32>(eye + t * d, 1.0);
+    out.normal = vec4<f32>(n, tri.p0.w);
+    out.view = vec4<f32>(-d, 0.0);
+    out.depth = t / (t + 1.0);
     return out;
 }
 
@@ -76,8 +142,7 @@ struct GBuffer {
 @fragment
 fn fs(in: Varying) -> GBuffer {
     let object = objects[in.object];
-    let ndc = vec2<f32>(2.0 * in.position.x / camera.size.x - 1.0, 1.0 - 2.0 * in.position.y / camera.size.y);
-    let d = normalize(camera.forward.xyz + ndc.x * camera.right.w * camera.right.xyz + ndc.y * camera.up.w * camera.up.xyz);
+    let d = ray(in.position);
     let eye = camera.eye.xyz;
     var t = -1.0;
     var n = vec3<f32>(0.0);

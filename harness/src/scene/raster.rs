@@ -134,6 +134,24 @@ fn objects(scene: &Scene) -> Vec<f32> {
     out
 }
 
+/// gbuffer.wgsl's `Triangle`: six vec4s.
+const TRIANGLE_FLOATS: usize = 24;
+
+/// The scene's glTF triangles as gbuffer.wgsl's `Triangle`s.
+fn triangle_floats(scene: &Scene) -> Vec<f32> {
+    let mut out = Vec::with_capacity(scene.triangles.len() * TRIANGLE_FLOATS);
+    for t in &scene.triangles {
+        for (k, c) in t.corners.iter().enumerate() {
+            let w = if k == 0 { t.material as f32 } else { 0.0 };
+            out.extend([c[0], c[1], c[2], w]);
+        }
+        for n in &t.normals {
+            out.extend([n[0], n[1], n[2], 0.0]);
+        }
+    }
+    out
+}
+
 /// Rasterize `scene` into its G-buffer on `gpu`.
 pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
     use wgpu::util::DeviceExt;
@@ -145,8 +163,18 @@ pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
             scene.path.display()
         )));
     }
-    let objects = objects(scene);
+    let mut objects = objects(scene);
     let count = (objects.len() / OBJECT_FLOATS) as u32;
+    // a storage binding may not be empty: a scene of glTF triangles alone binds one unused
+    // object, and the other way round
+    if objects.is_empty() {
+        objects = vec![0.0; OBJECT_FLOATS];
+    }
+    let mut triangles = triangle_floats(scene);
+    let triangle_count = (triangles.len() / TRIANGLE_FLOATS) as u32;
+    if triangles.is_empty() {
+        triangles = vec![0.0; TRIANGLE_FLOATS];
+    }
     let device = &gpu.device;
     let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
         label: Some("pbrcheck G-buffer"),
@@ -162,6 +190,11 @@ pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
         contents: bytemuck::cast_slice(&objects),
         usage: wgpu::BufferUsages::STORAGE,
     });
+    let triangles = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some("pbrcheck triangles"),
+        contents: bytemuck::cast_slice(&triangles),
+        usage: wgpu::BufferUsages::STORAGE,
+    });
     // position, normal and material, view vector
     let target = Some(wgpu::ColorTargetState {
         format: FORMAT,
@@ -169,47 +202,57 @@ pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
         write_mask: wgpu::ColorWrites::ALL,
     });
     let targets = [target.clone(), target.clone(), target];
-    let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some("pbrcheck G-buffer"),
-        layout: None,
-        vertex: wgpu::VertexState {
-            module: &module,
-            entry_point: Some("vs"),
-            compilation_options: Default::default(),
-            buffers: &[],
-        },
-        primitive: wgpu::PrimitiveState::default(),
-        depth_stencil: Some(wgpu::DepthStencilState {
-            format: wgpu::TextureFormat::Depth32Float,
-            depth_write_enabled: Some(true),
-            depth_compare: Some(wgpu::CompareFunction::Less),
-            stencil: Default::default(),
-            bias: Default::default(),
-        }),
-        multisample: Default::default(),
-        fragment: Some(wgpu::FragmentState {
-            module: &module,
-            entry_point: Some("fs"),
-            compilation_options: Default::default(),
-            targets: &targets,
-        }),
-        multiview_mask: None,
-        cache: None,
-    });
-    let bind = device.create_bind_group(&wgpu::BindGroupDescriptor {
-        label: None,
-        layout: &pipeline.get_bind_group_layout(0),
-        entries: &[
-            wgpu::BindGroupEntry {
-                binding: 0,
-                resource: camera.as_entire_binding(),
+    let pipeline = |vs: &str, fs: &str| {
+        device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("pbrcheck G-buffer"),
+            layout: None,
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some(vs),
+                compilation_options: Default::default(),
+                buffers: &[],
             },
-            wgpu::BindGroupEntry {
-                binding: 1,
-                resource: objects.as_entire_binding(),
-            },
-        ],
-    });
+            primitive: wgpu::PrimitiveState::default(),
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: wgpu::TextureFormat::Depth32Float,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some(fs),
+                compilation_options: Default::default(),
+                targets: &targets,
+            }),
+            multiview_mask: None,
+            cache: None,
+        })
+    };
+    // each pipeline's layout has the bindings its stages use: the camera, and the objects or
+    // the triangles
+    let bind = |pipeline: &wgpu::RenderPipeline, binding: u32, buffer: &wgpu::Buffer| {
+        device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: None,
+            layout: &pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: camera.as_entire_binding(),
+                },
+                wgpu::BindGroupEntry {
+                    binding,
+                    resource: buffer.as_entire_binding(),
+                },
+            ],
+        })
+    };
+    let analytic = pipeline("vs", "fs");
+    let analytic_bind = bind(&analytic, 1, &objects);
+    let meshes = pipeline("vs_triangle", "fs_triangle");
+    let meshes_bind = bind(&meshes, 2, &triangles);
     let extent = wgpu::Extent3d {
         width: w,
         height: h,
@@ -281,9 +324,12 @@ pub fn rasterize(gpu: &Gpu, scene: &Scene) -> Result<GBuffer, Error> {
             occlusion_query_set: None,
             multiview_mask: None,
         });
-        pass.set_pipeline(&pipeline);
-        pass.set_bind_group(0, &bind, &[]);
+        pass.set_pipeline(&analytic);
+        pass.set_bind_group(0, &analytic_bind, &[]);
         pass.draw(0..36, 0..count);
+        pass.set_pipeline(&meshes);
+        pass.set_bind_group(0, &meshes_bind, &[]);
+        pass.draw(0..3, 0..triangle_count);
     }
     for (t, b) in planes.iter().zip(&readback) {
         enc.copy_texture_to_buffer(
