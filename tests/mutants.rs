@@ -218,3 +218,38 @@ fn disneys_retro_reflection_at_half_strength_fails() {
     assert_incorrect(&s, "Fd_Disney with half its retro-reflection");
     assert_eq!(s.conformance, s.judged());
 }
+
+#[test]
+fn a_charlie_sheen_of_twice_the_power_fails() {
+    // sin^{2/a} for sin^{1/a}: the exponent on sin² doubled
+    let s = run_mutant(
+        "sheen.wgsl",
+        "pow(sin2, 0.5 * inv_a)",
+        "pow(sin2, inv_a)",
+        "D_Charlie",
+    );
+    assert_incorrect(&s, "D_Charlie with sin^{2/a}");
+    assert_eq!(s.conformance, s.judged());
+}
+
+#[test]
+fn neubelts_visibility_with_the_product_added_fails() {
+    let s = run_mutant(
+        "sheen.wgsl",
+        "(NoL + NoV - NoL * NoV)",
+        "(NoL + NoV + NoL * NoV)",
+        "V_Neubelt",
+    );
+    assert_incorrect(&s, "V_Neubelt with + NoL NoV");
+}
+
+#[test]
+fn kelemens_visibility_of_half_the_denominator_fails() {
+    let s = run_mutant(
+        "clear_coat.wgsl",
+        "0.25 / (LoH * LoH)",
+        "0.5 / (LoH * LoH)",
+        "V_Kelemen",
+    );
+    assert_incorrect(&s, "V_Kelemen with 1/(2 LoH²)");
+}

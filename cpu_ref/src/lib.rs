@@ -5,9 +5,11 @@
 pub mod area;
 pub mod area_sampling;
 pub mod brdf;
+pub mod clear_coat;
 pub mod ibl;
 pub mod ibl_bake;
 pub mod ltc;
 pub mod punctual;
 pub mod sampling;
+pub mod sheen;
 pub mod truth;

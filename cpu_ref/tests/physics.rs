@@ -233,3 +233,18 @@ fn disneys_diffuse_reflects_more_than_it_receives() {
     let renormalized = albedo(Fd_Burley);
     assert!(renormalized < 1.0, "{renormalized}");
 }
+
+#[test]
+fn the_charlie_sheen_distribution_is_normalized() {
+    // A microfacet distribution's projected area is the surface's: ∫ D(h) ⟨n·h⟩ dω = 1. For
+    // Estevez & Kulla's D = (2 + 1/α) sin^{1/α}θ / (2π) that is (2 + 1/α) ∫₀¹ (1 − μ²)^{1/(2α)} μ dμ
+    // = (2 + 1/α) / (2 + 1/α) = 1. At α = 1/2, 1/4, 1/8 the integrand is a polynomial in μ of
+    // degree 3, 5 and 9, which 8-point Gauss–Legendre integrates exactly.
+    for a in [0.5, 0.25, 0.125] {
+        let total: f64 = cpu_ref::truth::quadrature::gauss_legendre_01(8)
+            .into_iter()
+            .map(|(mu, w)| w * 2.0 * std::f64::consts::PI * cpu_ref::sheen::D_Charlie(mu, a) * mu)
+            .sum();
+        assert!((total - 1.0).abs() < 1e-12, "α = {a}: {total}");
+    }
+}

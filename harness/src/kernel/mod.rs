@@ -5,6 +5,7 @@
 mod area;
 mod area_sampling;
 mod brdf;
+mod clear_coat;
 mod domains;
 mod entry;
 mod ibl;
@@ -12,6 +13,7 @@ mod ibl_bake;
 mod light_args;
 mod ltc;
 mod punctual;
+mod sheen;
 
 pub use area_sampling::CHECK_STRATA;
 pub use brdf::D_GGX_PLAIN_FLOOR;
@@ -24,6 +26,8 @@ pub use ltc::ltc_table;
 pub fn registry() -> Vec<Kernel> {
     [
         brdf::brdf_kernels(),
+        sheen::sheen_kernels(),
+        clear_coat::clear_coat_kernels(),
         punctual::punctual_kernels(),
         area::area_kernels(),
         ltc::ltc_kernels(),

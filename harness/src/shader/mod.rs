@@ -21,6 +21,14 @@ pub const SHIPPED: &[(&str, &str)] = &[
         include_str!("../../../shaders/brdf.wgsl"),
     ),
     (
+        "shaders/sheen.wgsl",
+        include_str!("../../../shaders/sheen.wgsl"),
+    ),
+    (
+        "shaders/clear_coat.wgsl",
+        include_str!("../../../shaders/clear_coat.wgsl"),
+    ),
+    (
         "shaders/punctual.wgsl",
         include_str!("../../../shaders/punctual.wgsl"),
     ),
