@@ -5,7 +5,7 @@ use harness::bake::skybox::{draw_skybox, Camera};
 use harness::bake::{bake_dfg, bake_environment, DfgAxis, DFG_BAKE_SAMPLES};
 use harness::shader::{Program, Source};
 use harness::Error;
-use images::Image;
+use images::{auto_exposure as exposure, Image};
 use std::path::{Path, PathBuf};
 
 #[derive(clap::Args)]
@@ -147,20 +147,6 @@ pub fn run(a: BakeArgs) -> Result<u8, Error> {
 }
 
 /// An exposure that maps the image's mean luminance to 0.18 (for previews only).
-fn exposure(image: &Image) -> f32 {
-    let mean = image
-        .rgb
-        .iter()
-        .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
-        .sum::<f32>()
-        / image.rgb.len().max(1) as f32;
-    if mean > 0.0 {
-        0.18 / mean
-    } else {
-        1.0
-    }
-}
-
 /// NAME.exr (exact values) and NAME.png (a preview at the given exposure).
 fn write_pair(dir: &Path, name: &str, image: &Image, exposure: f32) -> Result<(), Error> {
     let exr = dir.join(format!("{name}.exr"));

@@ -1070,3 +1070,65 @@ fn the_dfg_lookup_reads_the_last_row_at_r_one_and_the_last_column_at_normal_view
     }
     assert_eq!(t.lookup(1.0, 1.0), texel(last, last));
 }
+
+/// A PNG's width and height, from its IHDR chunk (bytes 16 to 24, big-endian).
+fn png_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{}", path.display());
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn the_report_pictures_each_prefiltered_level_beside_its_error_over_the_bound() {
+    let gpu = common::gpu();
+    let env = load("courtyard", 16).unwrap();
+    let check = |program: &Program| {
+        harness::bake::check_prefilter(gpu, program, "courtyard", &env.cube, 3, 16).unwrap()
+    };
+    let good = check(&Program::compile(Source::shipped()).unwrap());
+    // a prefilter half again too bright: outside the bound where the level has light
+    let bright = check(&mutated(
+        "ibl_bake.wgsl",
+        &[(
+            "return radiance / weight;",
+            "return 1.5 * radiance / weight;",
+        )],
+    ));
+    for (bakes, name) in [(&good, "good"), (&bright, "bright")] {
+        let dir = std::env::temp_dir().join(format!(
+            "pbrcheck-bake-report-{name}-{}",
+            std::process::id()
+        ));
+        let extras = harness::report::Extras {
+            shader_flags: "",
+            bakes,
+            lights: None,
+            ibl: None,
+            scenes: &[],
+        };
+        harness::report::write_check_report(&dir, &[], &gpu.report(), "test", 0, &extras, &|_| {
+            Ok(())
+        })
+        .unwrap();
+        let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+        for b in bakes.iter() {
+            let image = b.image.as_ref().expect("a level is pictured");
+            let stem = harness::report::bake_file_stem(b);
+            assert!(index.contains(&format!("src=\"{stem}.png\"")), "{stem}");
+            for file in [format!("{stem}.png"), format!("{stem}-ratio.png")] {
+                assert_eq!(
+                    png_size(&dir.join(&file)),
+                    (image.width as u32, image.height as u32),
+                    "{file}"
+                );
+            }
+            // the ratio picture is red exactly where a texel has a channel outside its bound
+            let red = image.ratio.iter().filter(|&&r| r > 1.0).count();
+            assert_eq!(red > 0, !b.pass(), "{name} {}: {red} red texels", b.part);
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+    assert!(good.iter().all(|b| b.pass()));
+    assert!(bright.iter().all(|b| !b.pass()));
+}

@@ -191,6 +191,22 @@ pub fn sanitize(mut image: Image, path: &Path) -> Result<(Image, Vec<String>), I
 
 /// An 8-bit sRGB preview: each component times `exposure` (a linear factor), clamped to
 /// [0, 1], through the sRGB OETF (IEC 61966-2-1), rounded. NaN becomes 0.
+/// The exposure that maps an image's mean luminance (Rec. 709) to middle grey, 0.18: a preview's
+/// exposure where no camera gives one.
+pub fn auto_exposure(image: &Image) -> f32 {
+    let mean = image
+        .rgb
+        .iter()
+        .map(|t| 0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2])
+        .sum::<f32>()
+        / image.rgb.len().max(1) as f32;
+    if mean > 0.0 {
+        0.18 / mean
+    } else {
+        1.0
+    }
+}
+
 pub fn to_srgb8(image: &Image, exposure: f32) -> Vec<u8> {
     image
         .rgb

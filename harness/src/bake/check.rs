@@ -26,6 +26,19 @@ pub struct BakeCheck {
     pub worst_ratio: f64,
     /// Where, and the GPU's and CPU's values there with the bound.
     pub worst: (String, f64, f64, f64),
+    /// The part as a picture, where it is one (a prefiltered level).
+    #[serde(skip)]
+    pub image: Option<BakeImage>,
+}
+
+/// A baked part as a picture: the GPU's values (a prefiltered level's six faces side by side, in
+/// Vulkan's order +x, −x, +y, −y, +z, −z) and, per texel, its worst |GPU − CPU| / bound.
+#[derive(Clone, Debug)]
+pub struct BakeImage {
+    pub width: usize,
+    pub height: usize,
+    pub gpu: Vec<[f32; 3]>,
+    pub ratio: Vec<f32>,
 }
 
 impl BakeCheck {
@@ -72,6 +85,7 @@ pub(super) fn tally(
         .cloned()
         .unwrap_or((String::new(), 0.0, 0.0, 0.0));
     BakeCheck {
+        image: None,
         function: function.into(),
         environment: environment.into(),
         part,
@@ -133,12 +147,31 @@ pub fn check_prefilter(
                     })
                 })
                 .collect();
-            tally(
-                "prefiltered_radiance",
-                name,
-                format!("level {m} (r {r:.2})"),
-                rows,
-            )
+            // rows are texel by texel, three channels each, face by face
+            let mut image = BakeImage {
+                width: 6 * w,
+                height: w,
+                gpu: vec![[0.0; 3]; 6 * w * w],
+                ratio: vec![0.0; 6 * w * w],
+            };
+            for (k, texel) in rows.chunks(3).enumerate() {
+                let (face, t) = (k / (w * w), k % (w * w));
+                let at = (t / w) * 6 * w + face * w + t % w;
+                image.gpu[at] = level.faces[face][t];
+                image.ratio[at] = texel
+                    .iter()
+                    .map(|(_, g, c, b)| ((g - c).abs() / b.max(f64::MIN_POSITIVE)) as f32)
+                    .fold(0.0, f32::max);
+            }
+            BakeCheck {
+                image: Some(image),
+                ..tally(
+                    "prefiltered_radiance",
+                    name,
+                    format!("level {m} (r {r:.2})"),
+                    rows,
+                )
+            }
         })
         .collect())
 }

@@ -39,6 +39,19 @@ table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #ccc;padding:
 th{background:#f3f3f3}td.l,th.l{text-align:left}.pass{color:#060;font-weight:bold}.fail{color:#b00;font-weight:bold}\
 code,pre{background:#f6f6f6;padding:1px 4px}pre{padding:8px;overflow-x:auto}.bar{display:inline-block;height:10px;background:#69c}";
 
+/// A domain's description, its derivation folded behind its first clause when it runs long:
+/// the condition is what a reader scans for, the reason is there when they want it.
+pub fn folded(text: &str) -> String {
+    match text.split_once(": ") {
+        Some((head, tail)) if text.chars().count() > 100 => format!(
+            "<details><summary>{}</summary>{}</details>",
+            escape(head),
+            escape(tail)
+        ),
+        _ => escape(text),
+    }
+}
+
 fn pct(a: u64, n: u64) -> String {
     if n == 0 {
         "–".into()
@@ -154,9 +167,9 @@ pixel judged like a kernel's case) and by the Monte Carlo truth; each links to i
     }
     for s in all {
         h.push_str(&format!(
-            "<h2 id=\"{k}\">{k}</h2><p><code>{}</code><br>Documented domain: {}. Budget: relative envelope width ≤ {:.1e}.</p>",
+            "<h2 id=\"{k}\">{k}</h2><p><code>{}</code></p><div>Documented domain: {}</div><p>Budget: relative envelope width ≤ {:.1e}.</p>",
             escape(&s.signature),
-            escape(&s.domain),
+            folded(&s.domain),
             s.budget,
             k = escape(&s.kernel)
         ));
@@ -392,7 +405,35 @@ must lie within the error bound derived from f32 arithmetic and the adapter's fi
         ));
     }
     h.push_str("</table>");
+    let pictured: Vec<&BakeCheck> = bakes.iter().filter(|b| b.image.is_some()).collect();
+    if !pictured.is_empty() {
+        h.push_str(
+            "<p>Each prefiltered level as the GPU baked it (the six faces +x, −x, +y, −y, +z, −z \
+side by side, exposed to a mean of middle grey), and beside it |GPU − CPU| / bound per texel \
+(the worst channel; grey up to 1 on a square-root scale, red beyond: outside the bound).</p>",
+        );
+        for b in pictured {
+            let stem = bake_file_stem(b);
+            h.push_str(&format!(
+                "<figure><img src=\"{stem}.png\" alt=\"{what}\" style=\"width:480px;image-rendering:pixelated\">\
+<img src=\"{stem}-ratio.png\" alt=\"{what}: error over bound\" style=\"width:480px;image-rendering:pixelated\">\
+<figcaption>{what}: worst |GPU − CPU| / bound {:.2e}</figcaption></figure>",
+                b.worst_ratio,
+                what = escape(&format!("{}, {}", b.environment, b.part)),
+            ));
+        }
+    }
     h
+}
+
+/// The files a pictured bake part is written to, without their extension: bake-ENV-PART.
+pub fn bake_file_stem(b: &BakeCheck) -> String {
+    let slug: String = format!("{}-{}", b.environment, b.part)
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '-' })
+        .collect();
+    let parts: Vec<&str> = slug.split('-').filter(|p| !p.is_empty()).collect();
+    format!("bake-{}", parts.join("-"))
 }
 
 /// A value to six decimals (in exponent form below 10⁻³ and from 10⁵), in words where it is not

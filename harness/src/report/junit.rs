@@ -84,6 +84,7 @@ mod tests {
             outside,
             worst_ratio: if outside > 0 { 3.5 } else { 0.5 },
             worst: ("texel (0, 0)".into(), 1.0, 1.1, 0.02),
+            image: None,
         };
         let x = junit(&[], &[bake(0), bake(2)], &[]);
         assert!(x.contains("tests=\"2\" failures=\"1\""), "{x}");

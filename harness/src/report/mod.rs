@@ -11,7 +11,7 @@ use crate::gpu::AdapterReport;
 use std::path::Path;
 
 pub use folder::{check_writable, write_folder, write_folder_with};
-pub use html::{ibl_page, lights_page, Extras, SceneEntry};
+pub use html::{bake_file_stem, ibl_page, lights_page, Extras, SceneEntry};
 pub use text::{escape, failed_verdicts, table, table_row};
 
 /// Write `contents` to `dir/name` through a temporary file and a rename, so an interrupted run
@@ -34,6 +34,43 @@ pub fn write_file(path: &Path, contents: &[u8]) -> std::io::Result<()> {
         .and_then(|n| n.to_str())
         .ok_or_else(|| std::io::Error::other("not a file name"))?;
     write_atomic(dir, name, contents)
+}
+
+/// A baked part's two pictures: STEM.png, the GPU's values exposed to a mean of middle grey, and
+/// STEM-ratio.png, |GPU − CPU| / bound per texel (grey up to 1 on a square-root scale, red beyond).
+fn write_bake_images(
+    d: &Path,
+    stem: &str,
+    image: &crate::bake::check::BakeImage,
+) -> std::io::Result<()> {
+    let io = |e: images::ImageError| std::io::Error::other(e.to_string());
+    let picture = images::Image {
+        width: image.width,
+        height: image.height,
+        rgb: image.gpu.clone(),
+    };
+    let k = images::auto_exposure(&picture);
+    let (w, h) = (image.width, image.height);
+    images::write_png(
+        &d.join(format!("{stem}.png")),
+        w,
+        h,
+        &images::to_srgb8(&picture, k),
+    )
+    .map_err(io)?;
+    let ratio: Vec<u8> = image
+        .ratio
+        .iter()
+        .flat_map(|&r| {
+            if r <= 1.0 {
+                let g = (255.0 * r.max(0.0).sqrt()) as u8;
+                [g, g, g]
+            } else {
+                [255, 0, 0]
+            }
+        })
+        .collect();
+    images::write_png(&d.join(format!("{stem}-ratio.png")), w, h, &ratio).map_err(io)
 }
 
 /// index.html, summary.json, junit.xml and one CSV per kernel with its worst case (the input of
@@ -89,6 +126,11 @@ pub fn write_check_report(
     write_folder_with(dir, |d| {
         for (name, contents) in &files {
             std::fs::write(d.join(name), contents)?;
+        }
+        for b in extras.bakes {
+            if let Some(image) = &b.image {
+                write_bake_images(d, &bake_file_stem(b), image)?;
+            }
         }
         scene_folders(&d.join("scenes"))
     })
