@@ -253,3 +253,28 @@ fn kelemens_visibility_of_half_the_denominator_fails() {
     );
     assert_incorrect(&s, "V_Kelemen with 1/(2 LoH²)");
 }
+
+#[test]
+fn a_coat_of_ten_times_the_reflectance_fails() {
+    // f0 = 0.4 for the coat's 0.04 (IoR 1.5), in both the lobe and what it leaves of the base
+    for kernel in ["clear_coat_specular", "clear_coat_attenuation"] {
+        let s = run_mutant(
+            "clear_coat.wgsl",
+            "F_Schlick(vec3<f32>(0.04), 1.0, LoH)",
+            "F_Schlick(vec3<f32>(0.4), 1.0, LoH)",
+            kernel,
+        );
+        assert_incorrect(&s, kernel);
+    }
+}
+
+#[test]
+fn a_coat_that_attenuates_at_full_strength_fails() {
+    let s = run_mutant(
+        "clear_coat.wgsl",
+        "return 1.0 - F_Schlick(vec3<f32>(0.04), 1.0, LoH).x * clear_coat;",
+        "return 1.0 - F_Schlick(vec3<f32>(0.04), 1.0, LoH).x;",
+        "clear_coat_attenuation",
+    );
+    assert_incorrect(&s, "clear_coat_attenuation without its strength");
+}
