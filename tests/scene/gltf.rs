@@ -170,3 +170,51 @@ fn a_broken_asset_is_named_with_where_it_is_broken() {
     }
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn an_assets_perspective_camera_can_frame_the_scene() {
+    // assimp-testmodels' Cameras.gltf: a perspective camera (yfov 0.7 rad) and an orthographic
+    // one, both at (0.5, 0.5, 3) looking along −z, over a unit square
+    let file = Path::new(MODELS).join("cameras/Cameras.gltf");
+    let dir = temp_dir("gltf-camera");
+    let text = |camera: bool| {
+        format!(
+            "{CAMERA}\n[[gltf]]\nfile = \"{}\"\ncamera = {camera}\n\n[[light]]\nkind = \"point\"\n\
+             position = [0.5, 0.5, 2.0]\npower = 1000.0\n",
+            file.display()
+        )
+    };
+    let scene = Scene::parse(&dir.join("scene.toml"), &text(true)).unwrap();
+    let c = &scene.camera;
+    assert_eq!(c.position, [0.5, 0.5, 3.0]);
+    assert_eq!(c.target, [0.5, 0.5, 2.0]);
+    assert_eq!(c.up, [0.0, 1.0, 0.0]);
+    assert!((c.fov - 0.7f32.to_degrees()).abs() < 1e-4, "{}", c.fov);
+    // the size and exposure stay the file's; the orthographic camera is said to be unused
+    assert_eq!(c.size, [32, 32]);
+    assert!(
+        scene.warnings.iter().any(|w| w.contains("orthographic")),
+        "{:?}",
+        scene.warnings
+    );
+    // the square faces the camera, which sees it in the middle of the picture
+    let r = render(common::gpu(), &Source::shipped(), &scene, SAMPLES, &|_| {}).unwrap();
+    assert!(r.passed());
+    assert!(r.pixels[16 * 32 + 16].is_some());
+    // without camera = true the file's camera stays
+    let kept = Scene::parse(&dir.join("scene.toml"), &text(false)).unwrap();
+    assert_eq!(kept.camera.position, [0.4, 0.3, 3.0]);
+    // an asset without a perspective camera cannot frame it
+    std::fs::write(dir.join("quad.gltf"), quad_with_light()).unwrap();
+    let e = Scene::parse(
+        &dir.join("scene.toml"),
+        &format!("{CAMERA}\n[[gltf]]\nfile = \"quad.gltf\"\ncamera = true\n"),
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("scene.toml:7:1") && e.contains("no perspective camera"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

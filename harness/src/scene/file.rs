@@ -30,7 +30,9 @@ pub struct Scene {
 
 /// A glTF 2.0 asset (.gltf or .glb, relative to the scene file) placed in the scene: its nodes
 /// scaled by `scale`, then moved by `translation`; its KHR_lights_punctual lights join the
-/// scene's unless `lights = false`.
+/// scene's unless `lights = false`; with `camera = true` its perspective camera (on the node of
+/// the lowest index) takes the place of the [camera] table's position, direction, up and field of
+/// view (the size and exposure stay the table's).
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GltfTable {
@@ -41,6 +43,8 @@ struct GltfTable {
     scale: f32,
     #[serde(default = "yes")]
     lights: bool,
+    #[serde(default)]
+    camera: bool,
 }
 
 /// Where the split sum fetches prefiltered radiance: in Frostbite's dominant direction
@@ -382,7 +386,7 @@ impl Scene {
             message: e.message().to_string(),
         })?;
         let camera_at = file.camera.span().start;
-        let camera = file.camera.into_inner();
+        let mut camera = file.camera.into_inner();
         let [w, h] = camera.size;
         if w == 0 || h == 0 || w as u64 * h as u64 > MAX_PIXELS {
             return Err(fail(
@@ -699,6 +703,18 @@ impl Scene {
             triangles.extend(asset.triangles);
             if g.lights {
                 lights.extend(asset.lights);
+            }
+            if g.camera {
+                let Some(c) = asset.camera else {
+                    return Err(fail(
+                        s,
+                        format!("{}: no perspective camera", asset_path.display()),
+                    ));
+                };
+                camera.position = c.position;
+                camera.target = [0, 1, 2].map(|i| c.position[i] + c.forward[i]);
+                camera.up = c.up;
+                camera.fov = c.fov;
             }
             warnings.extend(asset.warnings);
         }

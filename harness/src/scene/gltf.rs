@@ -17,12 +17,25 @@ pub struct Triangle {
     pub material: usize,
 }
 
+/// A perspective camera of the asset, in world space: glTF's cameras look along their node's −z
+/// with +y up.
+#[derive(Clone, Copy, Debug)]
+pub struct AssetCamera {
+    pub position: [f32; 3],
+    pub forward: [f32; 3],
+    pub up: [f32; 3],
+    /// Vertical field of view, degrees.
+    pub fov: f32,
+}
+
 /// What an asset brings to a scene.
 #[derive(Default)]
 pub struct Asset {
     pub triangles: Vec<Triangle>,
     pub materials: Vec<Material>,
     pub lights: Vec<Light>,
+    /// Its perspective camera on the node of the lowest index, if it has one.
+    pub camera: Option<AssetCamera>,
     /// What is in the asset and not rendered (textures, emission, other primitive modes).
     pub warnings: Vec<String>,
 }
@@ -141,6 +154,7 @@ pub fn load(path: &Path, placement: Placement, first_material: usize) -> Result<
         out
     };
     // depth first, with the path so far: a node that is its own ancestor is an error
+    let mut camera_at = usize::MAX;
     let mut stack: Vec<(gltf::Node, Matrix, Vec<usize>)> = scene
         .nodes()
         .map(|n| (n, place(&IDENTITY), vec![]))
@@ -169,6 +183,9 @@ pub fn load(path: &Path, placement: Placement, first_material: usize) -> Result<
         }
         if let Some(l) = node.light() {
             asset.lights.push(light(&l, &m)?);
+        }
+        if let Some(c) = node.camera() {
+            camera(&node, &c, &m, &mut camera_at, &mut asset)?;
         }
         for c in node.children() {
             stack.push((c, m, path.clone()));
@@ -437,6 +454,47 @@ fn primitive(
             normals,
             material,
         });
+    }
+    Ok(())
+}
+
+/// The camera `c` at `node` (transform `m`): kept when it is perspective and its node's index is
+/// the lowest so far (`lowest`), so that "the asset's camera" does not depend on traversal order.
+fn camera(
+    node: &gltf::Node,
+    c: &gltf::Camera,
+    m: &Matrix,
+    lowest: &mut usize,
+    asset: &mut Asset,
+) -> Result<(), String> {
+    let ptr = format!("/cameras/{}", c.index());
+    match c.projection() {
+        gltf::camera::Projection::Perspective(p) => {
+            let fov = p.yfov().to_degrees();
+            if !(fov > 0.0 && fov < 180.0) {
+                return Err(at(format!("{ptr}/perspective/yfov"), "in (0, π)"));
+            }
+            let forward = unit(direction(m, [0.0, 0.0, -1.0]));
+            let up = unit(direction(m, [0.0, 1.0, 0.0]));
+            let (Some(forward), Some(up)) = (forward, up) else {
+                return Err(at(
+                    format!("/nodes/{}", node.index()),
+                    "the camera's transform has no direction",
+                ));
+            };
+            if node.index() < *lowest {
+                *lowest = node.index();
+                asset.camera = Some(AssetCamera {
+                    position: point(m, [0.0; 3]).map(|x| x as f32),
+                    forward,
+                    up,
+                    fov,
+                });
+            }
+        }
+        gltf::camera::Projection::Orthographic(_) => asset.warnings.push(format!(
+            "{ptr}: an orthographic camera is not used (pbrcheck's camera is a pinhole)"
+        )),
     }
     Ok(())
 }
