@@ -16,6 +16,6 @@ pub use cpu_side::{
     cpu_side, cpu_side_with, for_each_cpu_chunk, interpret, interpret_with, reference_interval,
     reference_value, where_unbounded, CpuResults,
 };
-pub use prepare::{prepare, reflect, Prepared, VULKAN_MINIMUM_FILTER_PRECISION};
+pub use prepare::{filter_precision, prepare, reflect, Prepared, VULKAN_MINIMUM_FILTER_PRECISION};
 pub use stats::{keep, ApproxCost, Candidates, CaseRecord, KernelStats, KEEP_FAILURES};
 pub use verdict::{judge, relative_width, Verdict, F16_SUBNORMAL_SPACING};

@@ -35,11 +35,16 @@ impl Prepared {
     }
     /// What the interpreter binds: the textures, filtered with the adapter's precision.
     pub fn resources(&self, gpu: &Gpu) -> Option<Resources<'_>> {
-        let precision = gpu
-            .filter_precision
-            .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
+        let precision = filter_precision(gpu);
         self.textures.as_ref().map(|t| t.0.resources(precision))
     }
+}
+
+/// The filtering precision the interpreter models a fetch with: the adapter's, or Vulkan's
+/// required minimum where the adapter does not say.
+pub fn filter_precision(gpu: &Gpu) -> (u32, u32) {
+    gpu.filter_precision
+        .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION)
 }
 
 /// Check the function's reflected signature against the kernel's, by name, type and order.

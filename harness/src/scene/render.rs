@@ -18,7 +18,7 @@ use super::raster::{rasterize, ray_direction, GBuffer};
 use super::truth::{truth, EnvironmentTruth, Estimate};
 use crate::bake::{bake_dfg, prefilter_cached, DfgAxis, DFG_BAKE_SAMPLES};
 use crate::check::cpu_side::{interpret_with, sampled_interval};
-use crate::check::{judge, Verdict, CPU_CHUNK, VULKAN_MINIMUM_FILTER_PRECISION};
+use crate::check::{filter_precision, judge, Verdict, CPU_CHUNK};
 use crate::gpu::texture::{Bound, CubeTexture, Uploaded};
 use crate::gpu::wrapper::compile_wrapper;
 use crate::gpu::Gpu;
@@ -408,10 +408,9 @@ pub fn render(
         .map(|name| composed(name))
         .collect::<Result<Vec<_>, _>>()?;
     let baked = bake(gpu, scene, progress)?;
-    let precision = gpu
-        .filter_precision
-        .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
-    let resources = baked.as_ref().map(|b| b.shade.resources(precision));
+    let resources = baked
+        .as_ref()
+        .map(|b| b.shade.resources(filter_precision(gpu)));
     let bound = baked.as_ref().map_or(Bound::NONE, |b| b.shade_gpu.bound());
     progress("G-buffer");
     let clock = std::time::Instant::now();
@@ -594,13 +593,10 @@ fn shade_background(
     let clock = std::time::Instant::now();
     let out = gpu.run_with(&kernel, &args, n, &Bound::cube(texture));
     let seconds = clock.elapsed().as_secs_f64();
-    let precision = gpu
-        .filter_precision
-        .unwrap_or(VULKAN_MINIMUM_FILTER_PRECISION);
     let resources = Resources {
         cubes: vec![cube],
         planes: vec![],
-        filter_precision: precision,
+        filter_precision: filter_precision(gpu),
     };
     let white = e.white();
     let judged: Vec<Result<Vec<Pixel>, Error>> = misses

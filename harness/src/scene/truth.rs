@@ -89,18 +89,14 @@ pub fn truth(
 /// the value and its standard error per channel.
 fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64; 3]) {
     let v3 = |i: usize| [x[i], x[i + 1], x[i + 2]];
-    let unit = |a: [f64; 3]| {
-        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        a.map(|c| c / l)
-    };
-    let n = unit(v3(0));
+    let n = unit_at(x, 0);
     let (t, b) = frame(Vec3::new(n[0], n[1], n[2]));
     let basis = [t.to_array(), b.to_array(), n];
     let local = |d: [f64; 3]| {
         let dot = |f: [f64; 3]| f[0] * d[0] + f[1] * d[1] + f[2] * d[2];
         Vec3::new(dot(basis[0]), dot(basis[1]), dot(basis[2]))
     };
-    let v = local(unit(v3(3)));
+    let v = local(unit_at(x, 3));
     let base = v3(9);
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
     let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
@@ -139,12 +135,7 @@ fn area(a: &AreaLight, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64;
 /// renormalized Burley's, each by its own estimator (two streams from `seed`). Roughness is
 /// clamped as brdf_standard clamps it: a mirror's lobe has no density to sample.
 fn environment(e: &EnvironmentTruth, x: &[f64], samples: usize, seed: u64) -> ([f64; 3], [f64; 3]) {
-    let unit = |i: usize| {
-        let a = [x[i], x[i + 1], x[i + 2]];
-        let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
-        a.map(|c| c / l)
-    };
-    let (n, v) = (unit(0), unit(3));
+    let (n, v) = (unit_at(x, 0), unit_at(x, 3));
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
     let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let (diffuse_color, f0, f90) = lobes(Vec3::new(x[9], x[10], x[11]), metallic, reflectance);
@@ -175,6 +166,13 @@ fn environment(e: &EnvironmentTruth, x: &[f64], samples: usize, seed: u64) -> ([
         [0, 1, 2].map(|i| k * (s.value[i] + c[i] * d.value[i])),
         [0, 1, 2].map(|i| k * (s.std_error[i].hypot(c[i] * d.std_error[i]))),
     )
+}
+
+/// The unit vector along the pixel inputs x[i..i + 3] (n or v, f64 of the G-buffer's f32).
+fn unit_at(x: &[f64], i: usize) -> [f64; 3] {
+    let a = [x[i], x[i + 1], x[i + 2]];
+    let l = (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt();
+    a.map(|c| c / l)
 }
 
 /// What a difference from the truth `truth` is relative to: the truth, or `floor` where the
