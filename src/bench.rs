@@ -119,9 +119,7 @@ impl Output {
 /// `--isa`: an instruction set this CPU runs.
 fn parse_isa(name: &str) -> Result<wgsl_cpu::lanes::Isa, String> {
     use wgsl_cpu::lanes::{available, Isa};
-    let isa = [Isa::Avx512, Isa::Avx2, Isa::Portable]
-        .into_iter()
-        .find(|i| i.name() == name)
+    let isa = Isa::named(name)
         .ok_or_else(|| format!("{name:?}: the instruction sets are avx512, avx2 and baseline"))?;
     if !available().contains(&isa) {
         return Err(format!("this CPU does not run {name}"));

@@ -29,7 +29,10 @@ naga IR on the CPU with WGSL's f32 accuracy rules (the envelope of every value a
 return) and in exact interval arithmetic, and evaluates an independent Rust reference. Per case it \
 gives four verdicts: conformance (GPU inside the envelope), correctness (the shader's mathematics \
 matches the reference's), stability (a determinate envelope within budget) and accuracy (ULP error).\n\n\
-Exit codes: 0 all checks pass; 1 a check failed; 2 bad input or usage; 3 no usable GPU adapter."
+Exit codes: 0 all checks pass; 1 a check failed; 2 bad input or usage; 3 no usable GPU adapter.\n\n\
+Environment: PBRCHECK_ISA=avx2 or baseline runs the CPU side's column loops on that instruction \
+set even where the CPU has a wider one (to measure or test it); PBRCHECK_CACHE is where bakes are \
+cached."
 )]
 struct Cli {
     #[command(subcommand)]
@@ -134,9 +137,24 @@ fn keep_freed_memory() {
     }
 }
 
+/// `PBRCHECK_ISA`, where set, names an instruction set (wgsl_cpu::lanes::isa reads it).
+fn isa_variable() -> Result<(), Error> {
+    use wgsl_cpu::lanes::{Isa, ISA_VARIABLE};
+    match std::env::var(ISA_VARIABLE) {
+        Ok(v) if Isa::named(&v).is_none() => Err(Error::input(format!(
+            "{ISA_VARIABLE}={v:?}: the instruction sets are avx512, avx2 and baseline"
+        ))),
+        _ => Ok(()),
+    }
+}
+
 fn main() -> ExitCode {
     keep_freed_memory();
     let cli = Cli::parse();
+    if let Err(e) = isa_variable() {
+        eprintln!("pbrcheck: {e}");
+        return ExitCode::from(e.exit_code());
+    }
     let r = match cli.command {
         Command::Check(a) => cli_check::run(a),
         Command::Eval(a) => cli_eval::run(a),

@@ -264,3 +264,44 @@ fn valid_wgsl_in_unusual_forms_is_read_right_or_refused_with_its_place() {
     );
     assert!(err.contains("matrices"), "{err}");
 }
+
+/// PBRCHECK_ISA names an instruction set or is refused before any work; a narrower one is used
+/// (the bench's JSON names the path its loops ran on).
+#[test]
+fn the_instruction_set_variable_is_checked_and_obeyed() {
+    let run = |value: &str, args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_pbrcheck"))
+            .args(args)
+            .env("PBRCHECK_ISA", value)
+            .output()
+            .unwrap()
+    };
+    let out = run("avx3", &["kernels"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("PBRCHECK_ISA") && err.contains("avx2"),
+        "{err}"
+    );
+    assert!(out.stdout.is_empty());
+    let out = run(
+        "baseline",
+        &[
+            "bench",
+            "throughput",
+            "--cases",
+            "256",
+            "--repeat",
+            "1",
+            "--json",
+        ],
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let j: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(j["instruction_set"], "baseline");
+}

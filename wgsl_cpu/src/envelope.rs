@@ -358,12 +358,20 @@ impl Real for Envelope {
         let slack = (factors.len() + 2) as f64 * 2f64.powi(-52);
         let rho = (1.0 + u).powi(m_ops) * (1.0 + 5.0 * u).powi(d) - 1.0 + slack;
         let ops = (factors.len() - 1) as f64;
+        // the same operations, folded in registers (avx512/, avx2/)
         #[cfg(target_arch = "x86_64")]
-        if lanes::current() == lanes::Isa::Avx512 {
-            // the same operations, folded in registers (avx512.rs)
-            return Some(crate::avx512::envelope_product_chain(
-                factors, inverse, rho, ops,
-            ));
+        match lanes::current() {
+            lanes::Isa::Avx512 => {
+                return Some(crate::avx512::envelope_product_chain(
+                    factors, inverse, rho, ops,
+                ))
+            }
+            lanes::Isa::Avx2 => {
+                return Some(crate::avx2::envelope_product_chain(
+                    factors, inverse, rho, ops,
+                ))
+            }
+            lanes::Isa::Portable => {}
         }
         let n = factors[0].len();
         let mut chain = vec![ProductChain::ONE; n];

@@ -31,23 +31,39 @@ pub enum Isa {
     Portable,
 }
 
-/// The widest instruction set this CPU runs (detected once).
+/// The variable that names the widest instruction set to use: `avx512`, `avx2` or `baseline`.
+pub const ISA_VARIABLE: &str = "PBRCHECK_ISA";
+
+/// The widest instruction set this CPU runs, or the one `PBRCHECK_ISA` names where that is
+/// narrower (detected once; a name that is none of the three is ignored here, and refused by the
+/// command line).
 pub fn isa() -> Isa {
     static BEST: std::sync::OnceLock<Isa> = std::sync::OnceLock::new();
     *BEST.get_or_init(|| {
-        #[cfg(target_arch = "x86_64")]
+        let best = widest();
+        match std::env::var(ISA_VARIABLE)
+            .ok()
+            .and_then(|v| Isa::named(&v))
         {
-            use std::arch::is_x86_feature_detected as has;
-            let avx2 = has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt");
-            if avx2 && has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
-                return Isa::Avx512;
-            }
-            if avx2 {
-                return Isa::Avx2;
-            }
+            Some(cap) if cap.rank() > best.rank() => cap,
+            _ => best,
         }
-        Isa::Portable
     })
+}
+
+fn widest() -> Isa {
+    #[cfg(target_arch = "x86_64")]
+    {
+        use std::arch::is_x86_feature_detected as has;
+        let avx2 = has!("avx2") && has!("fma") && has!("bmi2") && has!("lzcnt");
+        if avx2 && has!("avx512f") && has!("avx512dq") && has!("avx512vl") && has!("avx512bw") {
+            return Isa::Avx512;
+        }
+        if avx2 {
+            return Isa::Avx2;
+        }
+    }
+    Isa::Portable
 }
 
 thread_local! {
@@ -73,6 +89,12 @@ impl Isa {
             Isa::Avx2 => "avx2",
             Isa::Portable => "baseline",
         }
+    }
+    /// The instruction set of that name.
+    pub fn named(name: &str) -> Option<Isa> {
+        [Isa::Avx512, Isa::Avx2, Isa::Portable]
+            .into_iter()
+            .find(|i| i.name() == name)
     }
 }
 
@@ -181,6 +203,110 @@ macro_rules! lane_op {
 }
 pub use lane_op;
 
+/// The columns as `T`, which `R` is.
+///
+/// # Safety
+/// `R` is `T`.
+pub(crate) unsafe fn cast<R, T>(a: &[R]) -> &[T] {
+    unsafe { std::slice::from_raw_parts(a.as_ptr() as *const T, a.len()) }
+}
+
+pub(crate) fn into_columns<T: 'static, R: 'static>(v: Vec<T>) -> Vec<R> {
+    assert_eq!(std::any::TypeId::of::<R>(), std::any::TypeId::of::<T>());
+    let mut v = std::mem::ManuallyDrop::new(v);
+    // SAFETY: R and T are one type (checked above)
+    unsafe { Vec::from_raw_parts(v.as_mut_ptr() as *mut R, v.len(), v.capacity()) }
+}
+
+/// The typed entry points of an instruction set's kernels. For each operation, the column
+/// functions (made by the calling module's own `envelope_columns!` and `interval_columns!`, which
+/// enable its features), and `pub fn name<R: Real>(columns) -> Option<Vec<R>>`: the one of R's
+/// type, `None` for other scalars. The caller checks that the CPU runs the module's instruction
+/// set.
+macro_rules! typed_kernels {
+    () => {};
+    ($name:ident($($a:ident),+) envelope: $e:ident = $ef:ident interval: $i:ident = $if_:ident;
+        $($rest:tt)*) => {
+        envelope_columns!($e($($a),+) = $ef);
+        interval_columns!($i($($a),+) = $if_);
+        $crate::lanes::typed_kernels!(@entry $name($($a),+)
+            $crate::lanes::typed_kernels!(@on Envelope, $e($($a),+));
+            $crate::lanes::typed_kernels!(@on Interval, $i($($a),+)););
+        $crate::lanes::typed_kernels!($($rest)*);
+    };
+    ($name:ident($($a:ident),+) interval: $i:ident = $if_:ident; $($rest:tt)*) => {
+        interval_columns!($i($($a),+) = $if_);
+        $crate::lanes::typed_kernels!(@entry $name($($a),+)
+            $crate::lanes::typed_kernels!(@on Interval, $i($($a),+)););
+        $crate::lanes::typed_kernels!($($rest)*);
+    };
+    ($name:ident($($a:ident),+) envelope: $e:ident = $ef:ident; $($rest:tt)*) => {
+        envelope_columns!($e($($a),+) = $ef);
+        $crate::lanes::typed_kernels!(@entry $name($($a),+)
+            $crate::lanes::typed_kernels!(@on Envelope, $e($($a),+)););
+        $crate::lanes::typed_kernels!($($rest)*);
+    };
+    (@entry $name:ident($($a:ident),+) $($on:tt)*) => {
+        #[allow(clippy::too_many_arguments)]
+        pub fn $name<R: $crate::Real>($($a: &[R]),+) -> Option<Vec<R>> {
+            $($on)*
+            None
+        }
+    };
+    (@on $t:ident, $f:ident($($a:ident),+)) => {
+        if std::any::TypeId::of::<R>() == std::any::TypeId::of::<$crate::$t>() {
+            // SAFETY: R is $t, and the caller checked the instruction set.
+            return Some($crate::lanes::into_columns(unsafe {
+                $f($($crate::lanes::cast::<R, $crate::$t>($a)),+)
+            }));
+        }
+    };
+}
+pub(crate) use typed_kernels;
+
+/// The sums and products every instruction set with kernels of its own has them for (avx512/,
+/// avx2/): each module's lane functions have these names.
+macro_rules! packed_kernels {
+    () => {
+        $crate::lanes::typed_kernels! {
+            add(a, b) envelope: envelope_add_columns = envelope_add
+                interval: interval_add_columns = interval_add;
+            sub(a, b) envelope: envelope_sub_columns = envelope_sub
+                interval: interval_sub_columns = interval_sub;
+            mul(a, b) envelope: envelope_mul_columns = envelope_mul
+                interval: interval_mul_columns = interval_mul;
+            mix(a, b, t) envelope: envelope_mix_columns = envelope_mix
+                interval: interval_mix_columns = interval_mix;
+            cross_term(a, b, c, d) envelope: envelope_cross_term_columns = envelope_cross_term
+                interval: interval_cross_term_columns = interval_cross_term;
+            dot2(x0, x1, y0, y1) interval: interval_dot2_columns = interval_dot2;
+            dot3(x0, x1, x2, y0, y1, y2) interval: interval_dot3_columns = interval_dot3;
+            dot4(x0, x1, x2, x3, y0, y1, y2, y3) interval: interval_dot4_columns = interval_dot4;
+            sum_of_squares1(x0) interval: interval_sum_of_squares1_columns = interval_sum_of_squares1;
+            sum_of_squares2(x0, x1)
+                interval: interval_sum_of_squares2_columns = interval_sum_of_squares2;
+            sum_of_squares3(x0, x1, x2)
+                interval: interval_sum_of_squares3_columns = interval_sum_of_squares3;
+            sum_of_squares4(x0, x1, x2, x3)
+                interval: interval_sum_of_squares4_columns = interval_sum_of_squares4;
+        }
+    };
+}
+pub(crate) use packed_kernels;
+
+/// The envelope's quotient and roots, which every instruction set with kernels of its own has
+/// (avx512/, avx2/).
+macro_rules! ends_kernels {
+    () => {
+        $crate::lanes::typed_kernels! {
+            div(a, b) envelope: envelope_div_columns = envelope_div;
+            sqrt(a) envelope: envelope_sqrt_columns = envelope_sqrt;
+            inverse_sqrt(a) envelope: envelope_inverse_sqrt_columns = envelope_inverse_sqrt;
+        }
+    };
+}
+pub(crate) use ends_kernels;
+
 // ---------------------------------------------------------------- generic loops
 
 /// `f(a[i])` for every lane.
@@ -219,10 +345,18 @@ macro_rules! with_kernel {
         #[allow(clippy::too_many_arguments)]
         pub fn $name<R: Real>($($a: &[R]),+) -> Vec<R> {
             #[cfg(target_arch = "x86_64")]
-            if current() == Isa::Avx512 {
-                if let Some(v) = crate::avx512::$name($($a),+) {
-                    return v;
+            match current() {
+                Isa::Avx512 => {
+                    if let Some(v) = crate::avx512::$name($($a),+) {
+                        return v;
+                    }
                 }
+                Isa::Avx2 => {
+                    if let Some(v) = crate::avx2::$name($($a),+) {
+                        return v;
+                    }
+                }
+                Isa::Portable => {}
             }
             $lanes($($a),+)
         }
@@ -607,6 +741,30 @@ mod tests {
                 same(&w, &bits(&sum_of_squares3(&ia, &ib, &ic)), &bits(&idot));
             });
         }
+    }
+
+    /// The AVX2 kernels round toward −∞ from MXCSR: each puts the rounding mode back as it
+    /// found it (the bits above show that they round as they must while it is set).
+    #[cfg(target_arch = "x86_64")]
+    #[test]
+    fn the_avx2_kernels_restore_the_rounding_mode() {
+        if !available().contains(&Isa::Avx2) {
+            return;
+        }
+        let (e, i) = columns(37, 7);
+        let before = crate::avx2::mxcsr();
+        on(Isa::Avx2, || {
+            let _ = (
+                add(&e, &e),
+                mul(&e, &e),
+                mix(&e, &e, &e),
+                dot3(&i, &i, &i, &i, &i, &i),
+            );
+        });
+        assert_eq!(crate::avx2::mxcsr(), before);
+        // and nearest rounding holds after them: 1 − 2⁻⁶⁰ is 1 to nearest, below 1 rounded down
+        let x = std::hint::black_box(1.0f64) - std::hint::black_box(2f64.powi(-60));
+        assert_eq!(x, 1.0);
     }
 
     /// A reassociable chain's envelope (folded in registers on AVX-512) has the portable

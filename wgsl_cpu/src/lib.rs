@@ -14,6 +14,7 @@
 // becomes indeterminate here without a branch.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+mod avx2;
 mod avx512;
 pub mod envelope;
 pub mod fetch;

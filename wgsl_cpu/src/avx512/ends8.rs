@@ -1,9 +1,8 @@
 //! A reassociable product's envelope folded in registers, and the envelope's division, square
 //! root and inverse square root: eight envelopes a time, their ends in two f64 vectors.
 
-use super::packed::{cast, into_columns, DOWN, NONFINITE, UP};
-use crate::{Envelope, Real};
-use std::any::TypeId;
+use super::packed::{DOWN, NONFINITE, UP};
+use crate::Envelope;
 use std::arch::x86_64::*;
 
 // A reassociable product (`Envelope::reassociated_product`), folded over all its factors in
@@ -212,7 +211,7 @@ fn nonfinite_ends(lo: __m512d, hi: __m512d) -> __mmask8 {
 /// exactly too for f32 ends: its residual cannot underflow there.)
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_div8(al: __m512d, ah: __m512d, bl: __m512d, bh: __m512d) -> (__m512d, __m512d) {
+fn envelope_div(al: __m512d, ah: __m512d, bl: __m512d, bh: __m512d) -> (__m512d, __m512d) {
     let bad = nonfinite_ends(al, ah) | nonfinite_ends(bl, bh);
     let (al, ah, _, _) = factor(al, ah);
     let (bl, bh, near, far) = factor(bl, bh);
@@ -225,7 +224,7 @@ fn envelope_div8(al: __m512d, ah: __m512d, bl: __m512d, bh: __m512d) -> (__m512d
 /// `Envelope::inverse_sqrt`: 2 ULP; no bound where x may be ≤ 0.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_inverse_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
+fn envelope_inverse_sqrt(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
     let bad = nonfinite_ends(lo, hi);
     let (l, h, _, _) = factor(lo, hi);
     let bad = bad | !lt(_mm512_setzero_pd(), l);
@@ -246,13 +245,13 @@ fn envelope_inverse_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
 /// `Envelope::sqrt`: inherited from 1 / inverseSqrt(x), 0 at 0.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
+fn envelope_sqrt(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
     let (zero, one) = (_mm512_setzero_pd(), _mm512_set1_pd(1.0));
     let tiny = _mm512_set1_pd(f32::MIN_POSITIVE as f64);
     let bad = nonfinite_ends(lo, hi) | lt(lo, zero);
     let (l, h, _, _) = factor(lo, hi);
-    let (pl, ph) = envelope_inverse_sqrt8(greatest(l, tiny), greatest(h, tiny));
-    let (rl, rh) = envelope_div8(one, one, pl, ph);
+    let (pl, ph) = envelope_inverse_sqrt(greatest(l, tiny), greatest(h, tiny));
+    let (rl, rh) = envelope_div(one, one, pl, ph);
     let eq0 = |x: __m512d| _mm512_cmp_pd_mask::<_CMP_EQ_OQ>(x, zero);
     let rl = pick(eq0(l), zero, rl);
     let (rl, rh) = (pick(eq0(h), zero, rl), pick(eq0(h), zero, rh));
@@ -263,7 +262,7 @@ fn envelope_sqrt8(lo: __m512d, hi: __m512d) -> (__m512d, __m512d) {
 }
 
 /// `$f` on eight envelopes of each column at a time.
-macro_rules! envelope_ends_columns {
+macro_rules! envelope_columns {
     ($name:ident($($a:ident),+) = $f:ident) => {
         #[target_feature(enable = "avx512f,avx512dq")]
         fn $name($($a: &[Envelope]),+) -> Vec<Envelope> {
@@ -286,29 +285,7 @@ macro_rules! envelope_ends_columns {
         }
     };
 }
-envelope_ends_columns!(envelope_div_columns(a, b) = envelope_div8);
-envelope_ends_columns!(envelope_sqrt_columns(a) = envelope_sqrt8);
-envelope_ends_columns!(envelope_inverse_sqrt_columns(a) = envelope_inverse_sqrt8);
-
-/// `a ÷ b` for envelopes on AVX-512 (the caller has checked); `None` for other scalars.
-pub fn div<R: Real>(a: &[R], b: &[R]) -> Option<Vec<R>> {
-    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
-        // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-        into_columns(unsafe { envelope_div_columns(cast(a), cast(b)) })
-    })
-}
-pub fn sqrt<R: Real>(a: &[R]) -> Option<Vec<R>> {
-    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
-        // SAFETY: as for div
-        into_columns(unsafe { envelope_sqrt_columns(cast(a)) })
-    })
-}
-pub fn inverse_sqrt<R: Real>(a: &[R]) -> Option<Vec<R>> {
-    (TypeId::of::<R>() == TypeId::of::<Envelope>()).then(|| {
-        // SAFETY: as for div
-        into_columns(unsafe { envelope_inverse_sqrt_columns(cast(a)) })
-    })
-}
+crate::lanes::ends_kernels!();
 
 #[target_feature(enable = "avx512f,avx512dq")]
 fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) -> Vec<Envelope> {

@@ -2,8 +2,7 @@
 //! or eight envelopes as f32; even lanes are lower ends and round down, odd lanes upper ends and
 //! round up.
 
-use crate::{Envelope, Interval, Real};
-use std::any::TypeId;
+use crate::{Envelope, Interval};
 use std::arch::x86_64::*;
 
 pub(super) const DOWN: i32 = _MM_FROUND_TO_NEG_INF | _MM_FROUND_NO_EXC;
@@ -188,7 +187,7 @@ fn finished16(r: Ends, bad: __mmask16) -> Ends {
 
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_add16(a: Ends, b: Ends) -> Ends {
+fn envelope_add(a: Ends, b: Ends) -> Ends {
     let bad = nonfinite16(a) | nonfinite16(b);
     let (a, b) = (flushed16(a), flushed16(b));
     let s = _mm512_add_round_ps::<DOWN>(a.0, b.0);
@@ -210,7 +209,7 @@ fn negated16(b: Ends) -> Ends {
 /// the upper, the least and the greatest chosen as `pair::mn` and `pair::mx` choose.
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_mul16(a: Ends, b: Ends) -> Ends {
+fn envelope_mul(a: Ends, b: Ends) -> Ends {
     let bad = nonfinite16(a) | nonfinite16(b);
     let (a, b) = (flushed16(a), flushed16(b));
     // An f32 product that is or may be subnormal costs the CPU a microcode assist (about 100
@@ -257,24 +256,21 @@ fn envelope_mul_f64(a: Ends, b: Ends) -> Ends {
 
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_sub16(a: Ends, b: Ends) -> Ends {
-    envelope_add16(a, negated16(b))
+fn envelope_sub(a: Ends, b: Ends) -> Ends {
+    envelope_add(a, negated16(b))
 }
 
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_mix16(x: Ends, y: Ends, t: Ends) -> Ends {
+fn envelope_mix(x: Ends, y: Ends, t: Ends) -> Ends {
     let one = Ends(_mm512_set1_ps(1.0));
-    envelope_add16(
-        envelope_mul16(x, envelope_sub16(one, t)),
-        envelope_mul16(y, t),
-    )
+    envelope_add(envelope_mul(x, envelope_sub(one, t)), envelope_mul(y, t))
 }
 
 #[inline]
 #[target_feature(enable = "avx512f,avx512dq")]
-fn envelope_cross_term16(a: Ends, b: Ends, c: Ends, d: Ends) -> Ends {
-    envelope_sub16(envelope_mul16(a, b), envelope_mul16(c, d))
+fn envelope_cross_term(a: Ends, b: Ends, c: Ends, d: Ends) -> Ends {
+    envelope_sub(envelope_mul(a, b), envelope_mul(c, d))
 }
 
 /// `$f` over columns of envelopes, eight at a time, the last ones masked.
@@ -432,17 +428,17 @@ fn interval_sum_of_squares4(x0: __m512d, x1: __m512d, x2: __m512d, x3: __m512d) 
     interval_sum_of_squares([x0, x1, x2, x3])
 }
 
-/// `$f` over columns of `$t`, four intervals at a time, the last vector masked.
-macro_rules! columns {
-    ($name:ident($($a:ident),+) = $f:ident on $t:ty) => {
+/// `$f` over columns of intervals, four at a time, the last vector masked.
+macro_rules! interval_columns {
+    ($name:ident($($a:ident),+) = $f:ident) => {
         #[target_feature(enable = "avx512f,avx512dq")]
         #[allow(clippy::too_many_arguments)]
-        fn $name($($a: &[$t]),+) -> Vec<$t> {
+        fn $name($($a: &[Interval]),+) -> Vec<Interval> {
             let n = crate::lanes::common_len(&[$($a.len()),+]);
-            let mut out: Vec<$t> = Vec::with_capacity(n);
+            let mut out: Vec<Interval> = Vec::with_capacity(n);
             let po = out.as_mut_ptr() as *mut f64;
             let mut i = 0;
-            // SAFETY: $t is two f64 (repr(C)); every load and store lies inside the first n
+            // SAFETY: Interval is two f64 (repr(C)); every load and store lies inside the first n
             // elements of the columns and of out (the last ones masked to them), and out's n
             // elements are all written before its length is set.
             unsafe {
@@ -463,74 +459,4 @@ macro_rules! columns {
     };
 }
 
-/// The columns as `T`, which `R` is.
-///
-/// # Safety
-/// `R` is `T`.
-pub(super) unsafe fn cast<R, T>(a: &[R]) -> &[T] {
-    unsafe { std::slice::from_raw_parts(a.as_ptr() as *const T, a.len()) }
-}
-
-pub(super) fn into_columns<T: 'static, R: 'static>(v: Vec<T>) -> Vec<R> {
-    assert_eq!(TypeId::of::<R>(), TypeId::of::<T>());
-    let mut v = std::mem::ManuallyDrop::new(v);
-    // SAFETY: R and T are one type (checked above)
-    unsafe { Vec::from_raw_parts(v.as_mut_ptr() as *mut R, v.len(), v.capacity()) }
-}
-
-/// `pub fn name<R>(columns) -> Option<Vec<R>>`: the kernel of R's type where it has one (the
-/// caller has checked that the CPU runs AVX-512), `None` for other scalars.
-macro_rules! kernels {
-    ($name:ident($($a:ident),+)
-        envelope: $e:ident = $ef:ident
-        interval: $i:ident = $if_:ident) => {
-        envelope_columns!($e($($a),+) = $ef);
-        kernels!($name($($a),+) interval: $i = $if_; also
-            if TypeId::of::<R>() == TypeId::of::<Envelope>() {
-                // SAFETY: R is Envelope, and the caller checked for AVX-512F and DQ.
-                return Some(into_columns(unsafe { $e($(cast::<R, Envelope>($a)),+) }));
-            });
-    };
-    ($name:ident($($a:ident),+) interval: $i:ident = $if_:ident $(; also $($envelope:tt)+)?) => {
-        columns!($i($($a),+) = $if_ on Interval);
-        #[allow(clippy::too_many_arguments)]
-        pub fn $name<R: Real>($($a: &[R]),+) -> Option<Vec<R>> {
-            $($($envelope)+)?
-            if TypeId::of::<R>() == TypeId::of::<Interval>() {
-                // SAFETY: R is Interval, and the caller checked for AVX-512F and DQ.
-                return Some(into_columns(unsafe { $i($(cast::<R, Interval>($a)),+) }));
-            }
-            None
-        }
-    };
-}
-
-kernels!(add(a, b)
-    envelope: envelope_add_columns = envelope_add16
-    interval: interval_add_columns = interval_add);
-kernels!(sub(a, b)
-    envelope: envelope_sub_columns = envelope_sub16
-    interval: interval_sub_columns = interval_sub);
-kernels!(mul(a, b)
-    envelope: envelope_mul_columns = envelope_mul16
-    interval: interval_mul_columns = interval_mul);
-kernels!(mix(a, b, t)
-    envelope: envelope_mix_columns = envelope_mix16
-    interval: interval_mix_columns = interval_mix);
-kernels!(cross_term(a, b, c, d)
-    envelope: envelope_cross_term_columns = envelope_cross_term16
-    interval: interval_cross_term_columns = interval_cross_term);
-kernels!(dot2(x0, x1, y0, y1)
-    interval: interval_dot2_columns = interval_dot2);
-kernels!(dot3(x0, x1, x2, y0, y1, y2)
-    interval: interval_dot3_columns = interval_dot3);
-kernels!(dot4(x0, x1, x2, x3, y0, y1, y2, y3)
-    interval: interval_dot4_columns = interval_dot4);
-kernels!(sum_of_squares1(x0)
-    interval: interval_sum_of_squares1_columns = interval_sum_of_squares1);
-kernels!(sum_of_squares2(x0, x1)
-    interval: interval_sum_of_squares2_columns = interval_sum_of_squares2);
-kernels!(sum_of_squares3(x0, x1, x2)
-    interval: interval_sum_of_squares3_columns = interval_sum_of_squares3);
-kernels!(sum_of_squares4(x0, x1, x2, x3)
-    interval: interval_sum_of_squares4_columns = interval_sum_of_squares4);
+crate::lanes::packed_kernels!();
