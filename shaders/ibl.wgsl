@@ -55,6 +55,20 @@ fn dfg_lookup(dfg: texture_2d<f32>, dfg_sampler: sampler, NoV: f32, perceptual_r
     return textureSampleLevel(dfg, dfg_sampler, uv, 0.0).rgb;
 }
 
+// Karis's analytic stand-in for the DFG table (Karis 2014, "Physically Based Shading on Mobile",
+// after Lazarov 2013): f0 A + f90 B, (A, B) standing for (DFG1, DFG2) as a fit in r and <n.v>,
+// for an engine without the table. With s = 1 - r, b = min(s^2, 2^(-9.28 <n.v>)) s + 0.0425 -
+// 0.0275 r: A = 1.04 (1 - b) - 0.572 r and B = 1.04 b + 0.022 r - 0.04 (the fit's coefficients).
+// pbrcheck bench ibl measures what it costs against the integrals.
+fn EnvBRDFApprox(f0: vec3<f32>, f90: f32, perceptual_roughness: f32, NoV: f32) -> vec3<f32> {
+    let r = perceptual_roughness;
+    let s = 1.0 - r;
+    let b = min(s * s, exp2(-9.28 * NoV)) * s + (0.0425 - 0.0275 * r);
+    let scale = 1.04 * (1.0 - b) - 0.572 * r;
+    let bias = 1.04 * b + 0.022 * r - 0.04;
+    return f0 * scale + f90 * bias;
+}
+
 // The split sum's specular radiance toward v (Karis 2013, eq. 8; Frostbite listing 24):
 // prefiltered radiance fetched in the dominant direction at the lod of roughness r, times
 // f0 DFG1 + f90 DFG2. <n.v> is clamped at 0, as the table is.

@@ -96,15 +96,16 @@ fn the_published_area_light_errors_are_the_codes() {
 }
 
 /// The published tables of `bench ibl`: split sum, LD against its samples, DFG against its size,
-/// and the DFG table's edges, in that order (each with its own header row).
+/// the DFG table's edges, and a fit without the table, in that order (each with its own header
+/// row).
 #[test]
 fn the_published_image_based_lighting_errors_are_the_codes() {
     let settings = IblSettings::default();
     let cost = ibl_cost(common::gpu(), common::shipped(), &settings, &|_| {}).unwrap();
     let md = cost.markdown();
     let tables: Vec<&str> = md.split("\n\n").collect();
-    // the split sum, the edges: no times; LD: two times; DFG: one
-    for (k, timed) in [(0, 0), (1, 2), (2, 1), (3, 0)] {
+    // the split sum, the edges: no times; LD and the fit without the table: two times; DFG: one
+    for (k, timed) in [(0, 0), (1, 2), (2, 1), (3, 0), (4, 2)] {
         compare(&format!("bench-ibl-{k}"), tables[k], timed);
     }
 }

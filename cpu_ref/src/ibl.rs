@@ -31,6 +31,26 @@ pub fn ibl_specular<R: Real>(ld: Vec3<R>, dfg1: R, dfg2: R, f0: Vec3<R>, f90: R)
     )
 }
 
+/// Karis's fit of (DFG1, DFG2) in r and ⟨n·v⟩ ("Physically Based Shading on Mobile", 2014, after
+/// Lazarov 2013), as (A, B): with s = 1 − r and b = min(s², 2^(−9.28 ⟨n·v⟩)) s + 0.0425 − 0.0275 r,
+/// A = 1.04 (1 − b) − 0.572 r and B = 1.04 b + 0.022 r − 0.04.
+pub fn env_brdf_approx_scale_bias<R: Real>(perceptual_roughness: R, NoV: R) -> (R, R) {
+    let r = perceptual_roughness;
+    let s = R::one() - r;
+    let b = (s * s).min((R::c(-9.28) * NoV).exp2()) * s + (R::c(0.0425) - R::c(0.0275) * r);
+    (
+        R::c(1.04) * (R::one() - b) - R::c(0.572) * r,
+        R::c(1.04) * b + R::c(0.022) * r - R::c(0.04),
+    )
+}
+
+/// f0 A + f90 B per channel: the fit in place of the table's f0 DFG1 + f90 DFG2.
+pub fn EnvBRDFApprox<R: Real>(f0: Vec3<R>, f90: R, perceptual_roughness: R, NoV: R) -> Vec3<R> {
+    let (scale, bias) = env_brdf_approx_scale_bias(perceptual_roughness, NoV);
+    let albedo = |f0: R| f0 * scale + f90 * bias;
+    Vec3::new(albedo(f0.x), albedo(f0.y), albedo(f0.z))
+}
+
 /// The real spherical harmonics of bands 0–2 at a unit direction (Ramamoorthi & Hanrahan 2001,
 /// eq. 3), in the order Y00, Y1−1, Y10, Y11, Y2−2, Y2−1, Y20, Y21, Y22.
 pub fn sh9_basis<R: Real>(d: Vec3<R>) -> [R; 9] {

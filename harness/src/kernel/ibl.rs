@@ -269,6 +269,20 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             relative_to_length: true,
             ..Kernel::DEFAULTS
         },
+        Kernel {
+            name: "EnvBRDFApprox",
+            files: IBL,
+            params: &[
+                ("f0", V),
+                ("f90", F),
+                ("perceptual_roughness", F),
+                ("NoV", F),
+            ],
+            result: V,
+            args: |s, _| cat(&[&s.f0(), &[s.f90(), s.r(), s.NoV()]]),
+            twin: twin!(|a| EnvBRDFApprox(v3(a, 0), a[3], a[4], a[5])),
+            ..Kernel::DEFAULTS
+        },
         split_sum_kernel("ibl_specular_radiance", |r, a| {
             split_sum_twin(ibl_specular_radiance, r, a)
         }),

@@ -345,6 +345,19 @@ second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th cla
             r.size, r.axis, r.mean_abs_error[0], r.mean_abs_error[1], r.mean_abs_error[2], r.max_abs_error[0], r.max_abs_error[1], r.max_abs_error[2], r.gpu_bake_ms
         ));
     }
+    h.push_str(&format!(
+        "</table><h3>Without the table</h3><p>An analytic fit in place of the DFG table, against the \
+same {} points; GPU time of one evaluation beside a bilinear fetch of the table \
+(<code>dfg_lookup</code> on the kernels' 16² table), measured one after the other (median of 5, wrapper I/O included).</p>\
+<table><tr><th class=l>method</th><th>mean DFG1</th><th>mean DFG2</th><th>max DFG1</th><th>max DFG2</th><th>GPU ns</th><th>table's ns</th></tr>",
+        s.dfg_points
+    ));
+    for r in &c.dfg_approx {
+        h.push_str(&format!(
+            "<tr><td class=l>{}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.1e}</td><td>{:.2}</td><td>{:.2}</td></tr>",
+            escape(r.method), r.mean_abs_error[0], r.mean_abs_error[1], r.max_abs_error[0], r.max_abs_error[1], r.gpu_ns, r.table_gpu_ns
+        ));
+    }
     h.push_str("</table><h3>A peer: Khronos' glTF-IBL-Sampler</h3>");
     if c.peer.is_empty() {
         h.push_str(&format!("<p>Not measured: {}.</p>", escape(&c.peer_status)));

@@ -14,7 +14,8 @@ use crate::shader::Program;
 use crate::study::lights::{beyond_noise, quantile, HeatMap};
 use crate::Error;
 use cpu_ref::ibl::{
-    ibl_diffuse_radiance, ibl_specular_radiance, ibl_specular_radiance_mirror, irradiance_sh9,
+    env_brdf_approx_scale_bias, ibl_diffuse_radiance, ibl_specular_radiance,
+    ibl_specular_radiance_mirror, irradiance_sh9,
 };
 use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
 use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
@@ -222,6 +223,20 @@ pub struct DfgRow {
     pub gpu_bake_ms: f64,
 }
 
+/// An analytic stand-in for the DFG table against the integrals `DfgRow` is measured against, and
+/// the GPU time of one evaluation beside the table's bilinear fetch, measured side by side.
+#[derive(Clone, Debug, Serialize)]
+pub struct DfgApproxRow {
+    pub method: &'static str,
+    /// Mean and largest absolute error of (DFG1, DFG2).
+    pub mean_abs_error: [f64; 2],
+    pub max_abs_error: [f64; 2],
+    /// GPU ns per evaluation of the method's kernel and of `dfg_lookup` (on the kernels' 16² DFG
+    /// table), resident buffers, wrapper I/O included (median of 5).
+    pub gpu_ns: f64,
+    pub table_gpu_ns: f64,
+}
+
 /// The DFG table's lookup along one edge of its domain (⟨n·v⟩, r) ∈ [0, 1]²: its largest errors
 /// against the integrals there, where the table spans the edge (both its coordinates, √⟨n·v⟩ and
 /// r, at least 1/size: between its texels) and where the lookup clamps to its first row or
@@ -243,6 +258,7 @@ pub struct IblCost {
     pub ld: Vec<LdRow>,
     pub ld_reference_samples: u32,
     pub dfg: Vec<DfgRow>,
+    pub dfg_approx: Vec<DfgApproxRow>,
     pub dfg_edges: Vec<DfgEdgeRow>,
     pub dfg_reference_samples: u32,
     pub heat_maps: Vec<HeatMap>,
@@ -389,7 +405,7 @@ pub fn ibl_cost(
         }
     }
     let ld = ld_rows(gpu, program, s, progress)?;
-    let dfg_rows = dfg_rows(gpu, program, s, progress)?;
+    let (dfg_rows, dfg_approx) = dfg_rows(gpu, program, s, progress)?;
     let dfg_edges = dfg_edge_rows(gpu, program, s, progress)?;
     let (peer, peer_status) = peer_rows(gpu, program, s, progress);
     Ok(IblCost {
@@ -398,6 +414,7 @@ pub fn ibl_cost(
         ld,
         ld_reference_samples: LD_REFERENCE_SAMPLES,
         dfg: dfg_rows,
+        dfg_approx,
         dfg_edges,
         dfg_reference_samples: DFG_REFERENCE_SAMPLES,
         heat_maps,
@@ -517,14 +534,14 @@ fn ld_rows(
     Ok(out)
 }
 
-/// The table at 16² to 256² in both parametrizations against `dfg_integrals` at 65536 points,
-/// over `dfg_points` random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1].
+/// The table at 16² to 256² in both parametrizations, and Karis's fit, against `dfg_integrals` at
+/// 65536 points, over `dfg_points` random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1].
 fn dfg_rows(
     gpu: &Gpu,
     program: &Program,
     s: &IblSettings,
     progress: &dyn Fn(&str),
-) -> Result<Vec<DfgRow>, Error> {
+) -> Result<(Vec<DfgRow>, Vec<DfgApproxRow>), Error> {
     progress("DFG reference");
     let mut rng = Rng::new(3);
     let points: Vec<(f64, f64)> = (0..s.dfg_points)
@@ -559,7 +576,37 @@ fn dfg_rows(
             });
         }
     }
-    Ok(out)
+    progress("EnvBRDFApprox");
+    let (mut sum, mut max) = ([0.0; 2], [0f64; 2]);
+    for (&(NoV, r), t) in points.iter().zip(&reference) {
+        let (scale, bias) = env_brdf_approx_scale_bias(r, NoV);
+        for (c, v) in [scale, bias].into_iter().enumerate() {
+            let e = (v - t[c]).abs();
+            sum[c] += e / points.len() as f64;
+            max[c] = max[c].max(e);
+        }
+    }
+    // the same points as cases of the two kernels, timed one after the other
+    let cases: Vec<crate::cases::Phys> = points
+        .iter()
+        .map(|&(NoV, r)| crate::cases::Phys {
+            perceptual_roughness: r,
+            theta_v: NoV.acos(),
+            ..Default::default()
+        })
+        .collect();
+    let ns = |name: &str| {
+        let kernel = crate::kernel::find(name).expect("a shipped kernel");
+        crate::study::lights_cost::gpu_ns_per_eval(gpu, program, kernel, &cases, 5)
+    };
+    let approx = DfgApproxRow {
+        method: "EnvBRDFApprox (Karis 2014)",
+        mean_abs_error: sum,
+        max_abs_error: max,
+        gpu_ns: ns("EnvBRDFApprox")?,
+        table_gpu_ns: ns("dfg_lookup")?,
+    };
+    Ok((out, vec![approx]))
 }
 
 /// Points along the four edges of the table's domain, 65 on each: r = 1 and ⟨n·v⟩ = 1 (which its
@@ -685,6 +732,22 @@ impl IblCost {
                 g(r.clamped)
             ));
         }
+        out.push_str(
+            "\n| without the table | mean abs. error DFG1 / DFG2 | max | GPU ns an evaluation | dfg_lookup's fetch, ns |\n\
+             | --- | --- | --- | ---: | ---: |\n",
+        );
+        for r in &self.dfg_approx {
+            out.push_str(&format!(
+                "| {} | {:.1e} / {:.1e} | {:.1e} / {:.1e} | {:.2} | {:.2} |\n",
+                r.method,
+                r.mean_abs_error[0],
+                r.mean_abs_error[1],
+                r.max_abs_error[0],
+                r.max_abs_error[1],
+                r.gpu_ns,
+                r.table_gpu_ns
+            ));
+        }
         out
     }
 
@@ -775,6 +838,24 @@ impl IblCost {
                 r.edge,
                 f(r.spanned),
                 f(r.clamped)
+            ));
+        }
+        out.push_str(&format!(
+            "\n{:<28} {:>22} {:>22} {:>10} {:>12}\n",
+            "without the table",
+            "mean |err| DFG1/DFG2",
+            "max |err| DFG1/DFG2",
+            "GPU ns",
+            "table's ns"
+        ));
+        for r in &self.dfg_approx {
+            out.push_str(&format!(
+                "{:<28} {:>22} {:>22} {:>10.2} {:>12.2}\n",
+                r.method,
+                format!("{:.1e}/{:.1e}", r.mean_abs_error[0], r.mean_abs_error[1]),
+                format!("{:.1e}/{:.1e}", r.max_abs_error[0], r.max_abs_error[1]),
+                r.gpu_ns,
+                r.table_gpu_ns
             ));
         }
         if self.peer.is_empty() {

@@ -67,7 +67,15 @@ pub fn gpu_ns_per_eval_with(
         edit(row);
     }
     let n = a.kept.len().min(gpu.max_cases_per_dispatch(&p.gpu));
-    let r = gpu.resident(&p.gpu, &a.args[..n * p.kernel.in_stride()], n);
+    // a sampling kernel's textures bound, as the checks bind them
+    let bound = p.textures.as_ref().map(|(_, t)| t.bound());
+    let none = crate::gpu::texture::Bound::NONE;
+    let r = gpu.resident_with(
+        &p.gpu,
+        &a.args[..n * p.kernel.in_stride()],
+        n,
+        bound.as_ref().unwrap_or(&none),
+    );
     gpu.dispatch_resident(&p.gpu, &r, 1);
     let times = (0..repeat.max(1))
         .map(|_| {
