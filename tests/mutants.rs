@@ -278,3 +278,26 @@ fn a_coat_that_attenuates_at_full_strength_fails() {
     );
     assert_incorrect(&s, "clear_coat_attenuation without its strength");
 }
+
+#[test]
+fn anisotropic_ggx_with_its_axes_crossed_fails() {
+    // each slope divided by the other axis's α: the lobe stretched along b where t is rougher
+    let s = run_mutant(
+        "anisotropy.wgsl",
+        "let x = ab * ToH;\n    let y = at * BoH;",
+        "let x = at * ToH;\n    let y = ab * BoH;",
+        "D_GGX_Anisotropic",
+    );
+    assert_incorrect(&s, "D_GGX_Anisotropic with its axes crossed");
+    let s = run_mutant(
+        "anisotropy.wgsl",
+        "vec3<f32>(at * ToV, ab * BoV, NoV)",
+        "vec3<f32>(ab * ToV, at * BoV, NoV)",
+        "V_SmithGGXCorrelated_Anisotropic",
+    );
+    assert_incorrect(
+        &s,
+        "V_SmithGGXCorrelated_Anisotropic with the view's axes crossed",
+    );
+    assert_eq!(s.conformance, s.judged());
+}

@@ -2,6 +2,7 @@
 //! name and parameters, written from the mathematics and generic over `wgsl_cpu::Real` (f64, f32,
 //! a tight f64 interval, and the WGSL f32 envelope). Ground-truth integrators live in [`truth`].
 
+pub mod anisotropy;
 pub mod area;
 pub mod area_sampling;
 pub mod brdf;

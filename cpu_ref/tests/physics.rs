@@ -248,3 +248,73 @@ fn the_charlie_sheen_distribution_is_normalized() {
         assert!((total - 1.0).abs() < 1e-12, "α = {a}: {total}");
     }
 }
+
+/// Burley's anisotropic D and Heitz's anisotropic Smith V are the isotropic ones (Walter's D,
+/// Heitz's isotropic V) where the two axes' α agree: exact mathematics, checked with intervals
+/// on unit vectors whose components are exact rationals (Pythagorean quadruples, so that
+/// (t·ω)² + (b·ω)² + (n·ω)² = 1 holds exactly), in every arrangement of their components.
+#[test]
+fn anisotropic_ggx_is_isotropic_ggx_where_its_axes_agree() {
+    use cpu_ref::anisotropy::*;
+    let quadruples = [
+        (1.0, 2.0, 2.0, 3.0),
+        (2.0, 3.0, 6.0, 7.0),
+        (4.0, 4.0, 7.0, 9.0),
+        (6.0, 6.0, 7.0, 11.0),
+        (3.0, 4.0, 12.0, 13.0),
+        (0.0, 0.0, 1.0, 1.0),
+    ];
+    let mut directions = Vec::new();
+    for &(x, y, z, w) in &quadruples {
+        for (p, q, r) in [(x, y, z), (y, z, x), (z, x, y), (x, z, y)] {
+            let c = |v: f64| iv(v) / iv(w);
+            directions.push((c(p), c(q), c(r)));
+        }
+    }
+    for &r in &[0.045, 0.2, 0.5, 1.0] {
+        let a = iv(r * r);
+        for &(t, b, n) in &directions {
+            let d = D_GGX_Anisotropic(n, t, b, a, a);
+            assert!(
+                overlap(d, D_GGX(n, a)),
+                "D at r = {r}, h = ({t:?}, {b:?}, {n:?})"
+            );
+            for &(tl, bl, nl) in &directions {
+                let v = V_SmithGGXCorrelated_Anisotropic(a, a, t, b, tl, bl, n, nl);
+                assert!(
+                    overlap(v, V_SmithGGXCorrelated(n, nl, a)),
+                    "V at r = {r}, v = ({t:?}, {b:?}, {n:?}), l = ({tl:?}, {bl:?}, {nl:?})"
+                );
+            }
+        }
+    }
+}
+
+/// Which axis is which: with αt > αb the surface is rougher along t, so the distribution is wider
+/// along t (more microfacet normals tilted toward t than equally toward b) and a view tilted toward
+/// t is more masked than one tilted as far toward b (Λ grows with the α of the view's azimuth,
+/// Heitz 2014 section 5.3). Strict inequalities in exact interval arithmetic, with both unit
+/// vectors exact rationals (3, 4, 5).
+#[test]
+fn anisotropic_ggx_is_rougher_along_the_tangent_whose_alpha_is_larger() {
+    use cpu_ref::anisotropy::*;
+    let (s, c) = (iv(3.0) / iv(5.0), iv(4.0) / iv(5.0));
+    let zero = iv(0.0);
+    for &(at, ab) in &[(0.5, 0.1), (1.0, 0.002025), (0.3, 0.2)] {
+        let (at, ab) = (iv(at), iv(ab));
+        let toward_t = D_GGX_Anisotropic(c, s, zero, at, ab);
+        let toward_b = D_GGX_Anisotropic(c, zero, s, at, ab);
+        assert!(
+            toward_t.lo > toward_b.hi,
+            "D: {toward_t:?} against {toward_b:?}"
+        );
+        // the same light, the view tilted toward t or toward b
+        let (nl, tl) = (iv(1.0), zero);
+        let seen_along_t = V_SmithGGXCorrelated_Anisotropic(at, ab, s, zero, tl, zero, c, nl);
+        let seen_along_b = V_SmithGGXCorrelated_Anisotropic(at, ab, zero, s, tl, zero, c, nl);
+        assert!(
+            seen_along_t.hi < seen_along_b.lo,
+            "V: {seen_along_t:?} against {seen_along_b:?}"
+        );
+    }
+}

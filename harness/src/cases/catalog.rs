@@ -41,7 +41,7 @@ pub fn catalog() -> Vec<Phys> {
                                 theta_v: tv,
                                 theta_l: tl,
                                 phi,
-                                light: LightPhys::default(),
+                                ..Phys::default()
                             });
                         }
                     }
@@ -50,6 +50,37 @@ pub fn catalog() -> Vec<Phys> {
         }
     }
     out.extend(light_catalog());
+    out.extend(anisotropy_catalog());
+    out
+}
+
+/// Anisotropy's hard cases: α at the floor along one axis and up to 1 along the other (k = ±1),
+/// nearly so (k = ±0.9), with the tangent along v's plane, across it and between, at the
+/// roughness floor, a moderate and the greatest roughness, seen and lit from the zenith, at 45°
+/// and near the horizon, in the plane of incidence and across it.
+pub fn anisotropy_catalog() -> Vec<Phys> {
+    let mut out = Vec::new();
+    for &r in &[0.045, 0.3, 1.0] {
+        for &anisotropy in &[-1.0, -0.9, 0.5, 0.9, 1.0] {
+            for &tangent_angle in &[0.0, 0.25 * PI, FRAC_PI_2] {
+                for &(theta_v, theta_l) in
+                    &[(0.0, 0.0), (0.25 * PI, 0.25 * PI), (FRAC_PI_2 - 1e-3, 1.0)]
+                {
+                    for &phi in &[0.0, FRAC_PI_2, PI] {
+                        out.push(Phys {
+                            perceptual_roughness: r,
+                            theta_v,
+                            theta_l,
+                            phi,
+                            anisotropy,
+                            tangent_angle,
+                            ..Phys::default()
+                        });
+                    }
+                }
+            }
+        }
+    }
     out
 }
 

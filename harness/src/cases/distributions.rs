@@ -211,7 +211,23 @@ pub fn phys_parts() -> Vec<Mix> {
     ]
 }
 
-/// A [`Phys`] from one value of each of [`phys_parts`]' distributions.
+/// The distributions of the surface's anisotropy (`Phys::anisotropy`: isotropic, either extreme,
+/// and everything between) and of its tangent's azimuth, drawn after [`phys_parts`]' and from a
+/// stream of their own, so that the other values of a (count, seed) stay what they were.
+pub fn anisotropy_parts() -> Vec<Mix> {
+    vec![
+        Mix(vec![
+            (6, uniform(-1.0, 1.0)),
+            (2, Part::Just(0.0)),
+            (1, Part::Just(1.0)),
+            (1, Part::Just(-1.0)),
+        ]),
+        Mix::one(half_open(0.0, 2.0 * PI)),
+    ]
+}
+
+/// A [`Phys`] from one value of each of [`phys_parts`]' distributions, then of
+/// [`anisotropy_parts`]'.
 pub fn phys_from(x: &[f64]) -> Phys {
     let scale = x[14];
     Phys {
@@ -239,12 +255,18 @@ pub fn phys_from(x: &[f64]) -> Phys {
             reach: x[25],
             intensity: x[26],
         },
+        anisotropy: x[27],
+        tangent_angle: x[28],
     }
 }
 
 /// One physical parameter set, for proptest.
 pub fn phys() -> impl Strategy<Value = Phys> {
-    let parts: Vec<BoxedStrategy<f64>> = phys_parts().iter().map(Mix::strategy).collect();
+    let parts: Vec<BoxedStrategy<f64>> = phys_parts()
+        .iter()
+        .chain(&anisotropy_parts())
+        .map(Mix::strategy)
+        .collect();
     parts.prop_map(|x| phys_from(&x))
 }
 
@@ -259,19 +281,26 @@ pub fn batch(size: usize) -> impl Strategy<Value = Vec<Phys>> {
 pub fn sample(n: usize, seed: u64) -> Vec<Phys> {
     use rayon::prelude::*;
     const BLOCK: usize = 4096;
-    let parts = phys_parts();
+    let (parts, anisotropy) = (phys_parts(), anisotropy_parts());
     let blocks: Vec<usize> = (0..n.div_ceil(BLOCK)).collect();
     blocks
         .par_iter()
         .flat_map_iter(|&b| {
             // each block's own stream: the seed and the block number mixed through SplitMix64
             let mut rng = Rng::new(Rng::new(seed ^ (b as u64).rotate_left(32)).next_u64());
+            // and the anisotropy's, apart (anisotropy_parts says why)
+            let salted = seed ^ (b as u64).rotate_left(32) ^ 0xA5A5_5A5A_0F0F_F0F0;
+            let mut rng_anisotropy = Rng::new(Rng::new(salted).next_u64());
             let m = BLOCK.min(n - b * BLOCK);
-            let mut x = vec![0.0; parts.len()];
+            let mut x = vec![0.0; parts.len() + anisotropy.len()];
             (0..m)
                 .map(|_| {
-                    for (v, p) in x.iter_mut().zip(&parts) {
+                    let (first, last) = x.split_at_mut(parts.len());
+                    for (v, p) in first.iter_mut().zip(&parts) {
                         *v = p.draw(&mut rng);
+                    }
+                    for (v, p) in last.iter_mut().zip(&anisotropy) {
+                        *v = p.draw(&mut rng_anisotropy);
                     }
                     phys_from(&x)
                 })
@@ -296,7 +325,7 @@ mod tests {
         let n = 20_000;
         let mut runner = TestRunner::deterministic();
         let mut rng = Rng::new(5);
-        for (k, mix) in phys_parts().iter().enumerate() {
+        for (k, mix) in phys_parts().iter().chain(&anisotropy_parts()).enumerate() {
             let strategy = mix.strategy();
             let drawn: Vec<f64> = (0..n).map(|_| mix.draw(&mut rng)).collect();
             let proptested: Vec<f64> = (0..n)

@@ -25,6 +25,11 @@ pub struct Phys {
     pub phi: f64,
     /// The light, for the light kernels (punctual.wgsl, area.wgsl).
     pub light: LightPhys,
+    /// Anisotropy k ∈ [−1, 1]: α along the tangent α(1 + k), along the bitangent α(1 − k), each
+    /// at least the floor's (Kulla & Conty 2017, as Filament maps it); 0 is isotropic.
+    pub anisotropy: f64,
+    /// Azimuth of the tangent about n from v's plane, ∈ [0, 2π).
+    pub tangent_angle: f64,
 }
 
 /// A light's geometry and strength relative to the shading point.
@@ -90,6 +95,8 @@ impl Default for Phys {
             theta_l: 0.5,
             phi: PI,
             light: LightPhys::default(),
+            anisotropy: 0.0,
+            tangent_angle: 0.0,
         }
     }
 }

@@ -106,6 +106,43 @@ impl<'a> Surface<'a> {
         let r = self.r();
         r * r
     }
+    /// The tangent: azimuth `tangent_angle` about n = +z from v's plane.
+    pub fn t(&self) -> [f32; 3] {
+        let (s, c) = sin_cos(self.p.tangent_angle);
+        [f(c), f(s), 0.0]
+    }
+    /// The bitangent n × t.
+    pub fn b(&self) -> [f32; 3] {
+        let (s, c) = sin_cos(self.p.tangent_angle);
+        [f(-s), f(c), 0.0]
+    }
+    /// α along t and along b: α(1 ± k) (Kulla & Conty 2017, "Revisiting Physically Based
+    /// Shading at Imageworks", as Filament maps KHR_materials_anisotropy's strength), each at
+    /// least the floor's α, MIN_PERCEPTUAL_ROUGHNESS².
+    pub fn at_ab(&self) -> (f32, f32) {
+        let floor = cpu_ref::brdf::MIN_PERCEPTUAL_ROUGHNESS.powi(2);
+        let a = self.p.perceptual_roughness.powi(2);
+        let k = self.p.anisotropy;
+        (f((a * (1.0 + k)).max(floor)), f((a * (1.0 - k)).max(floor)))
+    }
+    pub fn ToH(&self) -> f32 {
+        dot(self.t(), self.h())
+    }
+    pub fn BoH(&self) -> f32 {
+        dot(self.b(), self.h())
+    }
+    pub fn ToV(&self) -> f32 {
+        dot(self.t(), self.v())
+    }
+    pub fn BoV(&self) -> f32 {
+        dot(self.b(), self.v())
+    }
+    pub fn ToL(&self) -> f32 {
+        dot(self.t(), self.l())
+    }
+    pub fn BoL(&self) -> f32 {
+        dot(self.b(), self.l())
+    }
     pub fn ior(&self) -> f32 {
         f(self.p.ior)
     }

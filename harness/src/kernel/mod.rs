@@ -2,6 +2,7 @@
 //! Adding a kernel is one entry in the file named after its shader file (kernel/brdf.rs for
 //! shaders/brdf.wgsl, ...); the wrapper comes from naga's reflection of the function.
 
+mod anisotropy;
 mod area;
 mod area_sampling;
 mod brdf;
@@ -26,6 +27,7 @@ pub use ltc::ltc_table;
 pub fn registry() -> Vec<Kernel> {
     [
         brdf::brdf_kernels(),
+        anisotropy::anisotropy_kernels(),
         sheen::sheen_kernels(),
         clear_coat::clear_coat_kernels(),
         punctual::punctual_kernels(),

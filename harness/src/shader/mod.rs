@@ -25,6 +25,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
         include_str!("../../../shaders/sheen.wgsl"),
     ),
     (
+        "shaders/anisotropy.wgsl",
+        include_str!("../../../shaders/anisotropy.wgsl"),
+    ),
+    (
         "shaders/clear_coat.wgsl",
         include_str!("../../../shaders/clear_coat.wgsl"),
     ),
