@@ -1,11 +1,12 @@
 //! Every kernel of the registry passes every verdict over proptest-generated roughness, IoR,
 //! metal f0, angles, materials and light geometry (distance, size, orientation, partly below the
 //! horizon). One proptest case is one batch of up to 4096 parameter sets run in one dispatch;
-//! shrinking removes sets until one failing set is left. 40 batches of 1 to 4096 sets draw 82k
-//! cases on average; a kernel keeps those where it is defined (the tube lights 61%, 50k). At least
-//! 4·10⁴ per kernel is asserted: twice the 2·10⁴ random cases at which tests/mutants.rs's
-//! wrong functions fail. The main job runs 10⁷. One test walks the registry and names every
-//! kernel that fails.
+//! shrinking removes sets until one failing set is left. Up to 40 batches of 1 to 4096 sets (82k
+//! cases on average) are drawn, and a kernel keeps those where it is defined (the tube lights
+//! 61%): each kernel runs batches until 4·10⁴ of its cases have run, twice the 2·10⁴ random cases
+//! at which tests/mutants.rs's wrong functions fail, and that many is asserted; the batches after
+//! it are drawn but not run (all are run while a failure shrinks). The main job runs 10⁷. One
+//! test walks the registry and names every kernel that fails.
 
 mod common;
 
@@ -49,13 +50,18 @@ fn check_kernel(kernel: Kernel) -> Result<usize, String> {
         source_file: Some("tests/kernels.rs"),
         ..config
     });
+    let failing = std::cell::Cell::new(false);
     let result = runner.run(&batch(BATCH), |cases| {
+        if ran.load(Ordering::Relaxed) >= MIN_CASES && !failing.get() {
+            return Ok(());
+        }
         let mut check = check.borrow_mut();
         // each batch judged on its own: the kept worst case is this batch's
         check.stats = KernelStats::default();
         let verdicts = check.batch(gpu, &cases).unwrap();
         ran.fetch_add(verdicts.len(), Ordering::Relaxed);
         if let Some(w) = check.stats.worst.as_ref().filter(|w| !w.verdict.pass()) {
+            failing.set(true);
             return Err(TestCaseError::fail(format!(
                 "args {:?}, gpu {:?}, envelope {:?}, reference {:?}: {}",
                 w.args,
