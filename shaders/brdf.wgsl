@@ -44,6 +44,19 @@ fn F_Schlick_pow(f0: vec3<f32>, f90: f32, u: f32) -> vec3<f32> {
     return f0 + (vec3<f32>(f90) - f0) * pow(1.0 - u, 5.0);
 }
 
+// Hoffman's F82-tint Fresnel for conductors (Hoffman 2019, "Fresnel Equations Considered
+// Harmful"; the Adobe Standard Material and OpenPBR use it): Schlick's with f90 = 1, less a term
+// a u (1 - u)^6 that makes F at cos = 1/7 (about 82 degrees) the tint times Schlick's value there,
+// where real metals dip below Schlick's curve. a = S(1/7) (1 - tint) / ((1/7)(6/7)^6), with
+// S(1/7) = f0 + (1 - f0)(6/7)^5; the powers of 6/7 as quotients of integers, rounded once.
+fn F_Schlick_F82(f0: vec3<f32>, f82_tint: vec3<f32>, u: f32) -> vec3<f32> {
+    let schlick_82 = f0 + (1.0 - f0) * (7776.0 / 16807.0);
+    let a = schlick_82 * (1.0 - f82_tint) * (823543.0 / 46656.0);
+    let v = 1.0 - u;
+    let v2 = v * v;
+    return F_Schlick(f0, 1.0, u) - a * (u * v2 * v2 * v2);
+}
+
 // Lambertian diffuse for albedo 1.
 fn Fd_Lambert() -> f32 {
     return INV_PI;

@@ -301,3 +301,15 @@ fn anisotropic_ggx_with_its_axes_crossed_fails() {
     );
     assert_eq!(s.conformance, s.judged());
 }
+
+#[test]
+fn an_f82_correction_that_adds_the_tint_fails() {
+    let s = run_mutant(
+        "brdf.wgsl",
+        "let a = schlick_82 * (1.0 - f82_tint) * (823543.0 / 46656.0);",
+        "let a = schlick_82 * (1.0 + f82_tint) * (823543.0 / 46656.0);",
+        "F_Schlick_F82",
+    );
+    assert_incorrect(&s, "F_Schlick_F82 with 1 + tint");
+    assert_eq!(s.conformance, s.judged());
+}

@@ -109,3 +109,45 @@ fn the_published_image_based_lighting_errors_are_the_codes() {
         compare(&format!("bench-ibl-{k}"), tables[k], timed);
     }
 }
+
+/// Schlick's and Hoffman's F82-tint Fresnel against Fresnel's equations for three metals
+/// (cpu_ref::truth::fresnel::METALS), each approximation given the metal's own f0 = F(1) and
+/// tint = F(1/7) / S(1/7): the largest absolute error over 1001 evenly spaced cos θ in [0, 1],
+/// per channel (red, green, blue).
+#[test]
+fn the_published_conductor_fresnel_errors_are_the_codes() {
+    use cpu_ref::brdf::{F_Schlick, F_Schlick_F82};
+    use cpu_ref::truth::fresnel::{conductor_reflectance, METALS};
+    use wgsl_cpu::Vec3;
+    let mut table = String::from(
+        "| metal | f0 | F82 tint | max. error, Schlick | max. error, F82-tint |\n| --- | --- | --- | --- | --- |\n",
+    );
+    let rgb = |v: [f64; 3], p: usize| format!("{:.*} / {:.*} / {:.*}", p, v[0], p, v[1], p, v[2]);
+    let sci = |v: [f64; 3]| format!("{:.1e} / {:.1e} / {:.1e}", v[0], v[1], v[2]);
+    for (name, n, k) in METALS {
+        let exact = |mu: f64| [0, 1, 2].map(|c| conductor_reflectance(mu, n[c], k[c]));
+        let f0 = exact(1.0);
+        let schlick_bar = f0.map(|f| f + (1.0 - f) * (6.0f64 / 7.0).powi(5));
+        let tint = [0, 1, 2].map(|c| exact(1.0 / 7.0)[c] / schlick_bar[c]);
+        let (mut schlick_max, mut f82_max) = ([0f64; 3], [0f64; 3]);
+        for i in 0..=1000 {
+            let mu = i as f64 / 1000.0;
+            let v = |a: [f64; 3]| Vec3::new(a[0], a[1], a[2]);
+            let s = F_Schlick(v(f0), 1.0, mu);
+            let h = F_Schlick_F82(v(f0), v(tint), mu);
+            let e = exact(mu);
+            for (c, (s, h)) in [(s.x, h.x), (s.y, h.y), (s.z, h.z)].into_iter().enumerate() {
+                schlick_max[c] = schlick_max[c].max((s - e[c]).abs());
+                f82_max[c] = f82_max[c].max((h - e[c]).abs());
+            }
+        }
+        table.push_str(&format!(
+            "| {name} | {} | {} | {} | {} |\n",
+            rgb(f0, 3),
+            rgb(tint, 3),
+            sci(schlick_max),
+            sci(f82_max)
+        ));
+    }
+    compare("conductor-fresnel", &table, 0);
+}

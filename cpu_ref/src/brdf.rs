@@ -49,6 +49,25 @@ pub fn F_Schlick<R: Real>(f0: Vec3<R>, f90: R, u: R) -> Vec3<R> {
     f0.map(|c| c * (R::one() - fc) + f90 * fc)
 }
 
+/// Hoffman's F82-tint (Hoffman 2019, "Fresnel Equations Considered Harmful"): F(μ) = S(μ) −
+/// a μ (1 − μ)⁶ with Schlick's S (f90 = 1) and a chosen so that F(μ̄) = tint · S(μ̄) at μ̄ = 1/7:
+/// a = S(μ̄) (1 − tint) / (μ̄ (1 − μ̄)⁶).
+pub fn F_Schlick_F82<R: Real>(f0: Vec3<R>, f82_tint: Vec3<R>, u: R) -> Vec3<R> {
+    let mu_bar = R::one() / R::c(7.0);
+    let schlick = |f0: R, mu: R| f0 + (R::one() - f0) * (R::one() - mu).pow5();
+    let bar = (R::one() - mu_bar).pow5() * (R::one() - mu_bar);
+    let channel = |f0: R, tint: R| {
+        let a = schlick(f0, mu_bar) * (R::one() - tint) / (mu_bar * bar);
+        let w = (R::one() - u).pow5() * (R::one() - u);
+        schlick(f0, u) - a * u * w
+    };
+    Vec3::new(
+        channel(f0.x, f82_tint.x),
+        channel(f0.y, f82_tint.y),
+        channel(f0.z, f82_tint.z),
+    )
+}
+
 /// The same with the power written as pow(1 − u, 5).
 pub fn F_Schlick_pow<R: Real>(f0: Vec3<R>, f90: R, u: R) -> Vec3<R> {
     let fc = (R::one() - u).pow(R::c(5.0));

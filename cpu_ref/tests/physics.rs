@@ -318,3 +318,30 @@ fn anisotropic_ggx_is_rougher_along_the_tangent_whose_alpha_is_larger() {
         );
     }
 }
+
+/// Hoffman's F82-tint is Schlick's at normal and grazing incidence (F(1) = f0, F(0) = 1) and the
+/// tint times Schlick's at cos θ = 1/7, as its one parameter promises: exact interval arithmetic.
+#[test]
+fn f82_tint_pins_normal_incidence_grazing_and_82_degrees() {
+    let f0 = Vec3::new(iv(0.95), iv(0.7), iv(0.3));
+    let tint = Vec3::new(iv(1.0), iv(0.9), iv(0.6));
+    let at = |u: Interval| F_Schlick_F82(f0, tint, u);
+    let (one, zero, bar) = (iv(1.0), iv(0.0), iv(1.0) / iv(7.0));
+    let schlick_bar = F_Schlick(f0, one, bar);
+    for (got, want) in [
+        (at(one), f0),
+        (at(zero), Vec3::new(one, one, one)),
+        (
+            at(bar),
+            Vec3::new(
+                tint.x * schlick_bar.x,
+                tint.y * schlick_bar.y,
+                tint.z * schlick_bar.z,
+            ),
+        ),
+    ] {
+        for (g, w) in [(got.x, want.x), (got.y, want.y), (got.z, want.z)] {
+            assert!(overlap(g, w), "{g:?} against {w:?}");
+        }
+    }
+}

@@ -3,6 +3,7 @@
 
 pub mod albedo;
 pub mod environment;
+pub mod fresnel;
 pub mod lights;
 pub mod quadrature;
 pub mod sampling;

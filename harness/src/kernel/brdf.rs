@@ -23,6 +23,29 @@ const ABOVE_FLOOR: Domain = Domain {
     describe: "r ≥ MIN_PERCEPTUAL_ROUGHNESS (0.045), as brdf_standard calls it",
 };
 
+/// Where F_Schlick_F82 is held to the budget: its two terms, Schlick's S and the correction
+/// c = a u (1 − u)⁶, carry about 11 and 19 f32 roundings of their own size (S: 1 − u and its
+/// fifth power's products, 1 − f0, the blend; c: the 82° value's four, the tint's factor and the
+/// constant, the sixth power's products with 1 − u's rounding six times over, the weights), so
+/// the envelope lies within 2u (11S + 19|c|) ≤ 38u (S + |c|) of F = S − c, within 2⁻¹¹ |F|
+/// wherever |F| ≥ 38 · 2⁻¹³ (S + |c|) ≈ 2⁻⁷·⁷⁵ (S + |c|): held at 2⁻⁷ in every channel. Where a low
+/// tint takes F to 0 near 82° (a zero f0 channel, tint 0) the difference cancels.
+const F82_STABLE: Domain = Domain {
+    contains: |s, _| {
+        let (f0, tint, u) = (s.f0(), s.base_color(), s.LoH() as f64);
+        let v = 1.0 - u;
+        (0..3).all(|c| {
+            let f0 = f0[c] as f64;
+            let schlick = f0 + (1.0 - f0) * v.powi(5);
+            let schlick_82 = f0 + (1.0 - f0) * (6.0f64 / 7.0).powi(5);
+            let a = schlick_82 * (1.0 - tint[c] as f64) / ((6.0f64 / 7.0).powi(6) / 7.0);
+            let correction = a * u * v.powi(6);
+            (schlick - correction).abs() >= (schlick + correction.abs()) / 128.0
+        })
+    },
+    describe: "|F| ≥ 2⁻⁷ (S + |c|) in every channel, S Schlick's term and c the 82° correction: where a low tint takes F to 0 near 82° the difference cancels",
+};
+
 /// The kernels of brdf.wgsl.
 pub fn brdf_kernels() -> Vec<Kernel> {
     vec![
@@ -77,6 +100,19 @@ pub fn brdf_kernels() -> Vec<Kernel> {
             result: V,
             args: |s, _| cat(&[&s.f0(), &[s.f90(), s.LoH()]]),
             twin: twin!(|a| F_Schlick(v3(a, 0), a[3], a[4])),
+            ..Kernel::DEFAULTS
+        },
+        Kernel {
+            name: "F_Schlick_F82",
+            files: BRDF,
+            params: &[("f0", V), ("f82_tint", V), ("u", F)],
+            result: V,
+            args: |s, _| cat(&[&s.f0(), &s.base_color(), &[s.LoH()]]),
+            twin: twin!(|a| F_Schlick_F82(v3(a, 0), v3(a, 3), a[6])),
+            domain: F82_STABLE,
+            // the formula itself goes below 0 near 82° for a low f0 with a low tint (f0 = tint
+            // = 0: −0.0015 at ⟨l·h⟩ = 0.71), the reference with it: not a metal's parameters
+            signed: true,
             ..Kernel::DEFAULTS
         },
         Kernel {
