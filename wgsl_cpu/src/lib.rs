@@ -6,7 +6,7 @@
 //!   implementation may return, by the specification's accuracy table).
 //! - [`rounding`]: directed rounding on f64 and the f32 grid, without branches.
 //! - [`lanes`]: each operation over a column of lanes, compiled per instruction set (AVX-512
-//!   kernels of their own in `avx512.rs`).
+//!   and AVX2 kernels of their own in `avx512/` and `avx2/`, reached through `dispatch.rs`).
 //! - [`texture`]: cube maps and 2D tables as Vulkan filters them, and the enclosure of a fetch.
 //! - [`interp`]: an interpreter of naga IR over columns of any [`Real`].
 
@@ -16,6 +16,7 @@
 
 mod avx2;
 mod avx512;
+mod dispatch;
 pub mod envelope;
 pub mod fetch;
 pub mod interp;

@@ -534,6 +534,25 @@ fn ld_rows(
     Ok(out)
 }
 
+/// The mean and largest absolute error of the first C channels of `f(⟨n·v⟩, r)` against the
+/// reference at each point.
+fn abs_errors<const C: usize>(
+    points: &[(f64, f64)],
+    reference: &[[f64; 3]],
+    f: impl Fn(f64, f64) -> [f64; C],
+) -> ([f64; C], [f64; C]) {
+    let (mut sum, mut max) = ([0.0; C], [0f64; C]);
+    for (&(NoV, r), t) in points.iter().zip(reference) {
+        let v = f(NoV, r);
+        for c in 0..C {
+            let e = (v[c] - t[c]).abs();
+            sum[c] += e / points.len() as f64;
+            max[c] = max[c].max(e);
+        }
+    }
+    (sum, max)
+}
+
 /// The table at 16² to 256² in both parametrizations, and Karis's fit, against `dfg_integrals` at
 /// 65536 points, over `dfg_points` random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1].
 fn dfg_rows(
@@ -558,15 +577,7 @@ fn dfg_rows(
             let t = Instant::now();
             let table = DfgTable::bake_gpu(gpu, program, size, axis, s.dfg_samples)?;
             let ms = t.elapsed().as_secs_f64() * 1e3;
-            let (mut sum, mut max) = ([0.0; 3], [0f64; 3]);
-            for (&(NoV, r), t) in points.iter().zip(&reference) {
-                let v = table.lookup(NoV, r);
-                for c in 0..3 {
-                    let e = (v[c] - t[c]).abs();
-                    sum[c] += e / points.len() as f64;
-                    max[c] = max[c].max(e);
-                }
-            }
+            let (sum, max) = abs_errors(&points, &reference, |NoV, r| table.lookup(NoV, r));
             out.push(DfgRow {
                 size,
                 axis,
@@ -577,15 +588,10 @@ fn dfg_rows(
         }
     }
     progress("EnvBRDFApprox");
-    let (mut sum, mut max) = ([0.0; 2], [0f64; 2]);
-    for (&(NoV, r), t) in points.iter().zip(&reference) {
+    let (sum, max) = abs_errors(&points, &reference, |NoV, r| {
         let (scale, bias) = env_brdf_approx_scale_bias(r, NoV);
-        for (c, v) in [scale, bias].into_iter().enumerate() {
-            let e = (v - t[c]).abs();
-            sum[c] += e / points.len() as f64;
-            max[c] = max[c].max(e);
-        }
-    }
+        [scale, bias]
+    });
     // the same points as cases of the two kernels, timed one after the other
     let cases: Vec<crate::cases::Phys> = points
         .iter()

@@ -15,7 +15,7 @@ use super::rounding::{add_pd, cvtpd_ps, div_pd, mul_pd, sqrt_pd, Modes};
 fn sub_pd(x: __m256d, y: __m256d) -> __m256d {
     add_pd(x, neg(y))
 }
-use super::packed::nonfinite;
+use super::packed::{nonfinite, rest};
 use crate::Envelope;
 use std::arch::x86_64::*;
 
@@ -281,6 +281,34 @@ unsafe fn store4(lo: __m256d, hi: __m256d, p: *mut f64) {
     }
 }
 
+/// Envelopes i..i + 4 of `c` as `load4` gives them: past the column's end, its rest and zeros.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+fn block4(c: &[Envelope], i: usize) -> (__m256d, __m256d) {
+    if c.len() - i >= 4 {
+        // SAFETY: an Envelope is two f64 (repr(C)); elements i..i + 4 exist
+        unsafe { load4((c.as_ptr() as *const f64).add(2 * i)) }
+    } else {
+        // SAFETY: eight f64
+        unsafe { load4(rest::<Envelope, 8>(c, i).as_ptr()) }
+    }
+}
+
+/// (lo, hi) as envelopes i..min(i + 4, n) of the n that `po` has room for.
+///
+/// # Safety
+/// `po` points to room for n envelopes, and i < n.
+#[inline]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn store_block4(po: *mut f64, n: usize, i: usize, lo: __m256d, hi: __m256d) {
+    let mut r = [0.0; 8];
+    // SAFETY: eight f64 in r; the caller's for po, i + min(n − i, 4) ≤ n
+    unsafe {
+        store4(lo, hi, r.as_mut_ptr());
+        std::ptr::copy_nonoverlapping(r.as_ptr(), po.add(2 * i), 2 * (n - i).min(4));
+    }
+}
+
 /// `$f` on four envelopes of each column at a time; each block is entered rounding to nearest,
 /// and left rounding down (`$f` changes the mode), and the mode is restored after each.
 macro_rules! envelope_columns {
@@ -294,24 +322,11 @@ macro_rules! envelope_columns {
             let modes = Modes::new();
             let mut i = 0;
             while i < n {
-                let k = (n - i).min(4);
-                let mut r = [0.0; 8];
-                // SAFETY: an Envelope is two f64 (repr(C)); a block reads elements i..i + k of
-                // each column (through a buffer where k < 4) and writes as many of out, which
-                // has room for n
-                unsafe {
-                    $(let $a = if k == 4 {
-                        load4(($a.as_ptr() as *const f64).add(2 * i))
-                    } else {
-                        let mut b = [0.0; 8];
-                        std::ptr::copy_nonoverlapping($a.as_ptr().add(i) as *const f64, b.as_mut_ptr(), 2 * k);
-                        load4(b.as_ptr())
-                    };)+
-                    let (lo, hi) = $f($($a.0, $a.1,)+ &modes);
-                    modes.restore();
-                    store4(lo, hi, r.as_mut_ptr());
-                    std::ptr::copy_nonoverlapping(r.as_ptr(), po.add(2 * i), 2 * k);
-                }
+                $(let $a = block4($a, i);)+
+                let (lo, hi) = $f($($a.0, $a.1,)+ &modes);
+                modes.restore();
+                // SAFETY: out has room for n envelopes, and i < n
+                unsafe { store_block4(po, n, i, lo, hi) };
                 i += 4;
             }
             // SAFETY: every element below n was written above
@@ -320,7 +335,7 @@ macro_rules! envelope_columns {
         }
     };
 }
-crate::lanes::ends_kernels!();
+crate::dispatch::ends_kernels!();
 
 /// `Envelope::reassociated_product`'s chain (`chain_mul`, `chain_div` and `product_chain_end`,
 /// their operations in their order) on four lanes at a time, as avx512/ends8.rs folds it.
@@ -336,23 +351,9 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
     let modes = Modes::new();
     let mut i = 0;
     while i < n {
-        let k = (n - i).min(4);
         let (mut p0, mut p1, mut smallest, mut largest) = (one, one, one, one);
         for (f, &inv) in factors.iter().zip(inverse) {
-            let mut b = [0.0; 8];
-            // SAFETY: an Envelope is two f64 (repr(C)); elements i..i + k of f exist
-            let (lo, hi) = unsafe {
-                if k == 4 {
-                    load4((f.as_ptr() as *const f64).add(2 * i))
-                } else {
-                    std::ptr::copy_nonoverlapping(
-                        f.as_ptr().add(i) as *const f64,
-                        b.as_mut_ptr(),
-                        2 * k,
-                    );
-                    load4(b.as_ptr())
-                }
-            };
+            let (lo, hi) = block4(f, i);
             let (l, h, near, far) = factor(lo, hi);
             if inv {
                 let q = div_pd(largest, least(near, one));
@@ -391,12 +392,8 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
         modes.down();
         let (lo, hi) = rounded_exact(lo, hi, unbounded);
         modes.restore();
-        let mut r = [0.0; 8];
-        // SAFETY: out has room for n elements of two f64; i + k ≤ n
-        unsafe {
-            store4(lo, hi, r.as_mut_ptr());
-            std::ptr::copy_nonoverlapping(r.as_ptr(), po.add(2 * i), 2 * k);
-        }
+        // SAFETY: out has room for n envelopes, and i < n
+        unsafe { store_block4(po, n, i, lo, hi) };
         i += 4;
     }
     // SAFETY: every element below n was written above

@@ -339,7 +339,7 @@ sums_of_squares! {
 
 /// The rest of a column from element i (fewer than a step's), and zeros after it.
 #[inline(always)]
-fn rest<T, const F: usize>(c: &[T], i: usize) -> [f64; F] {
+pub(super) fn rest<T, const F: usize>(c: &[T], i: usize) -> [f64; F] {
     let mut b = [0.0; F];
     let k = c.len() - i;
     assert!(2 * k <= F);
@@ -442,4 +442,4 @@ macro_rules! interval_columns {
         columns!($name($($a),+) = $f on Interval, 2, load2, store2);
     };
 }
-crate::lanes::packed_kernels!();
+crate::dispatch::packed_kernels!();

@@ -285,7 +285,7 @@ macro_rules! envelope_columns {
         }
     };
 }
-crate::lanes::ends_kernels!();
+crate::dispatch::ends_kernels!();
 
 #[target_feature(enable = "avx512f,avx512dq")]
 fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) -> Vec<Envelope> {

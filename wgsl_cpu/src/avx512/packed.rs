@@ -459,4 +459,4 @@ macro_rules! interval_columns {
     };
 }
 
-crate::lanes::packed_kernels!();
+crate::dispatch::packed_kernels!();
