@@ -69,6 +69,16 @@ fn EnvBRDFApprox(f0: vec3<f32>, f90: f32, perceptual_roughness: f32, NoV: f32) -
     return f0 * scale + f90 * bias;
 }
 
+// The multiple-scattering energy compensation of the specular lobe (Kulla & Conty 2017,
+// "Revisiting Physically Based Shading at Imageworks"; Filament, section 4.7.2): a white
+// conductor's single-scattering GGX lobe reflects only E = DFG1 + DFG2 of the light, the rest
+// being what its microfacets reflect more than once. Scaling the lobe by 1 + f0 (1 / E - 1)
+// gives that energy back, in full for f0 = 1 and in proportion to f0 below. (dfg1, dfg2) are the
+// table's at the pixel's (<n.v>, r); multiply every specular term by the result.
+fn energy_compensation(f0: vec3<f32>, dfg1: f32, dfg2: f32) -> vec3<f32> {
+    return 1.0 + f0 * (1.0 / (dfg1 + dfg2) - 1.0);
+}
+
 // The split sum's specular radiance toward v (Karis 2013, eq. 8; Frostbite listing 24):
 // prefiltered radiance fetched in the dominant direction at the lod of roughness r, times
 // f0 DFG1 + f90 DFG2. <n.v> is clamped at 0, as the table is.

@@ -313,3 +313,14 @@ fn an_f82_correction_that_adds_the_tint_fails() {
     assert_incorrect(&s, "F_Schlick_F82 with 1 + tint");
     assert_eq!(s.conformance, s.judged());
 }
+
+#[test]
+fn an_energy_compensation_without_fresnels_bias_fails() {
+    let s = run_mutant(
+        "ibl.wgsl",
+        "1.0 / (dfg1 + dfg2) - 1.0",
+        "1.0 / dfg1 - 1.0",
+        "energy_compensation",
+    );
+    assert_incorrect(&s, "energy_compensation from DFG1 alone");
+}

@@ -51,6 +51,15 @@ pub fn EnvBRDFApprox<R: Real>(f0: Vec3<R>, f90: R, perceptual_roughness: R, NoV:
     Vec3::new(albedo(f0.x), albedo(f0.y), albedo(f0.z))
 }
 
+/// Kulla & Conty's multiple-scattering compensation as Filament gives it (section 4.7.2): the
+/// specular lobe's directional albedo E(μ) for F = 1 is DFG1 + DFG2, the energy its multiple
+/// scattering would add is (1 − E)/E of the single-scattered part times f0, so the lobe is
+/// scaled by 1 + f0 (1 − E)/E per channel.
+pub fn energy_compensation<R: Real>(f0: Vec3<R>, dfg1: R, dfg2: R) -> Vec3<R> {
+    let e = dfg1 + dfg2;
+    f0.map(|f| R::one() + f * ((R::one() - e) / e))
+}
+
 /// The real spherical harmonics of bands 0–2 at a unit direction (Ramamoorthi & Hanrahan 2001,
 /// eq. 3), in the order Y00, Y1−1, Y10, Y11, Y2−2, Y2−1, Y20, Y21, Y22.
 pub fn sh9_basis<R: Real>(d: Vec3<R>) -> [R; 9] {

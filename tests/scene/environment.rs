@@ -91,6 +91,13 @@ fn an_environment_adds_exactly_the_split_sum_and_the_skybox() {
         added("[environment]\nmap = \"white\"\nsize = 4\nbackground = false\n"),
         without
     );
+    // energy compensation adds its one function (the table's lookup is the split sum's already)
+    let compensated =
+        added("[environment]\nmap = \"white\"\nsize = 4\nenergy_compensation = true\n");
+    assert_eq!(
+        compensated.difference(&with_background).collect::<Vec<_>>(),
+        ["energy_compensation"]
+    );
     // the mirror fetch has no dominant direction
     let mirror = added("[environment]\nmap = \"white\"\nsize = 4\nspecular = \"mirror\"\n");
     assert!(mirror.contains("ibl_specular_radiance_mirror"));
@@ -186,6 +193,64 @@ fn the_furnace_truth_is_the_lobe_albedo_by_quadrature() {
             var.sqrt()
         );
     }
+}
+
+#[test]
+fn energy_compensation_gives_a_white_metal_back_all_the_light() {
+    // With F = 1 the compensated lobe reflects E (1 + (1 − E)/E) = 1 of a uniform sky, at every
+    // roughness and view: the truth (Monte Carlo over the map, E by quadrature) must give 1 per
+    // white-metal sphere, pooled within 4 standard errors (as above), and so must the GPU's split
+    // sum, whose compensation reads E from the DFG table (its bilinear error is a few 1e-4 of E,
+    // docs/FINDINGS.md, within the truth's pooled error here). Without compensation, the rough
+    // metal loses over half of the light.
+    let lost = |scene: &str| {
+        let r = rendered(scene, 48, 48);
+        assert!(r.passed(), "{scene}: {:?}", r.counts());
+        let mut per_sphere: std::collections::BTreeMap<u32, (f64, f64, f64, usize)> =
+            Default::default();
+        for p in r.pixels.iter().flatten().filter(|p| !p.background) {
+            if p.inputs[12] == 1.0 {
+                let s = per_sphere.entry(p.inputs[13].to_bits()).or_default();
+                s.0 += 1.0 - p.truth.radiance[0];
+                s.1 += 1.0 - p.gpu[0] as f64;
+                s.2 += p.truth.std_error[0].powi(2);
+                s.3 += 1;
+            }
+        }
+        assert_eq!(
+            per_sphere.len(),
+            7,
+            "{scene}: the top row's seven roughnesses"
+        );
+        per_sphere
+            .into_iter()
+            .map(|(r, (truth, gpu, var, n))| (f32::from_bits(r), truth, gpu, var.sqrt(), n))
+            .collect::<Vec<_>>()
+    };
+    for (r, truth, gpu, sigma, n) in lost("furnace_compensated.toml") {
+        assert!(
+            truth.abs() <= 4.0 * sigma && gpu.abs() <= 4.0 * sigma,
+            "r = {r}: Σ(1 − truth) = {truth:.3e}, Σ(1 − GPU) = {gpu:.3e} over {n} pixels, σ {sigma:.3e}"
+        );
+    }
+    let (_, truth, _, sigma, n) = *lost("furnace.toml").last().unwrap();
+    assert!(
+        truth / n as f64 > 0.5 && truth > 4.0 * sigma,
+        "{truth} of {n}"
+    );
+}
+
+#[test]
+fn a_compensation_from_the_wrong_albedo_fails_the_metals() {
+    // E = DFG1 alone (Fresnel's bias term forgotten): the metals' specular too bright
+    let program =
+        mutated_library("ibl.wgsl", "1.0 / (dfg1 + dfg2) - 1.0", "1.0 / dfg1 - 1.0").unwrap();
+    let scene = at_size(shipped_scene("furnace_compensated.toml"), 32, 32);
+    let r = render(common::gpu(), &program.source, &scene, SAMPLES, &|_| {}).unwrap();
+    let c = r.counts();
+    assert!(!r.passed());
+    assert!(c.correctness_failures > c.pixels / 4, "{c:?}");
+    assert_eq!(c.conformance_failures, 0, "{c:?}");
 }
 
 #[test]

@@ -283,6 +283,22 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             twin: twin!(|a| EnvBRDFApprox(v3(a, 0), a[3], a[4], a[5])),
             ..Kernel::DEFAULTS
         },
+        Kernel {
+            name: "energy_compensation",
+            files: IBL,
+            params: &[("f0", V), ("dfg1", F), ("dfg2", F)],
+            result: V,
+            // (DFG1, DFG2) = ((1 − Fc) E, Fc E) as for ibl_specular, with the albedo E in
+            // [1/4, 1]: the single-scattering GGX lobe's albedo is at least about 0.3 for every
+            // r ≤ 1 and view (its smallest, at r = 1 and grazing view; Kulla & Conty 2017, fig. 3).
+            args: |s, _| {
+                let Fc = (1.0 - s.NoV().max(0.0)).powi(5);
+                let E = 0.25 + 0.75 * s.NoL().max(0.0);
+                cat(&[&s.f0(), &[(1.0 - Fc) * E, Fc * E]])
+            },
+            twin: twin!(|a| energy_compensation(v3(a, 0), a[3], a[4])),
+            ..Kernel::DEFAULTS
+        },
         split_sum_kernel("ibl_specular_radiance", |r, a| {
             split_sum_twin(ibl_specular_radiance, r, a)
         }),

@@ -10,7 +10,10 @@
 use super::area::{AreaLight, Shape};
 use super::file::{normalize, right_and_up, Light, Scene, SpecularFetch};
 use cpu_ref::brdf::{f0_from_reflectance, f90_micro_occlusion};
-use cpu_ref::ibl::{ibl_diffuse_radiance, ibl_specular_radiance, ibl_specular_radiance_mirror};
+use cpu_ref::ibl::{
+    dfg_lookup, energy_compensation, ibl_diffuse_radiance, ibl_specular_radiance,
+    ibl_specular_radiance_mirror,
+};
 use cpu_ref::punctual::{
     directional_light, point_light, point_light_intensity, spot_light, spot_light_intensity,
 };
@@ -36,6 +39,7 @@ pub struct EnvironmentTerm {
     pub sh: [[f32; 3]; 9],
     pub specular: SpecularFetch,
     pub background: bool,
+    pub energy_compensation: bool,
 }
 
 /// The scene's environment term, if it has an environment.
@@ -47,6 +51,7 @@ pub fn environment_term(scene: &Scene) -> Option<EnvironmentTerm> {
         sh: sh.map(|c| c.map(|x| x as f32)),
         specular: e.specular,
         background: e.background,
+        energy_compensation: e.energy_compensation,
     })
 }
 
@@ -62,6 +67,9 @@ impl EnvironmentTerm {
     /// The library kernels the environment's terms call.
     pub fn kernels(&self) -> Vec<&'static str> {
         let mut k = vec![self.specular_kernel(), "ibl_diffuse_radiance"];
+        if self.energy_compensation {
+            k.extend(["dfg_lookup", "energy_compensation"]);
+        }
         if self.background {
             k.push("skybox_radiance");
         }
@@ -98,7 +106,12 @@ impl EnvironmentTerm {
             SpecularFetch::Dominant => ibl_specular_radiance,
             SpecularFetch::Mirror => ibl_specular_radiance_mirror,
         };
-        let s = specular(prefiltered, dfg, n, v, f0.to_array(), f90, roughness);
+        let mut s = specular(prefiltered, dfg, n, v, f0.to_array(), f90, roughness);
+        if self.energy_compensation {
+            let [dfg1, dfg2, _] = dfg_lookup(dfg, wgsl_cpu::vec3::dot(n, v), roughness);
+            let c = energy_compensation(f0, dfg1, dfg2).to_array();
+            s = [0, 1, 2].map(|i| c[i] * s[i]);
+        }
         let sh = self
             .sh
             .map(|c| Vec3::new(c[0] as f64, c[1] as f64, c[2] as f64));
@@ -363,10 +376,17 @@ pub fn shade_wgsl(scene: &Scene, terms: &[LightTerm], env: Option<&EnvironmentTe
     let mut textures = "";
     if let Some(e) = env {
         let sh: Vec<String> = e.sh.iter().map(|&c| vec3(c)).collect();
+        let compensation = if e.energy_compensation {
+            body +=
+                "    let albedo = dfg_lookup(dfg, ibl_sampler, dot(n, v), perceptual_roughness);\n";
+            "energy_compensation(f0, albedo.x, albedo.y) * "
+        } else {
+            ""
+        };
         body += &format!(
-            "    radiance += {} * ({}(n, v, f0, f90, perceptual_roughness, prefiltered, dfg, \
-             ibl_sampler) + diffuse_color * ibl_diffuse_radiance(n, v, perceptual_roughness, \
-             dfg, ibl_sampler, {}));\n",
+            "    radiance += {} * ({compensation}{}(n, v, f0, f90, perceptual_roughness, \
+             prefiltered, dfg, ibl_sampler) + diffuse_color * ibl_diffuse_radiance(n, v, \
+             perceptual_roughness, dfg, ibl_sampler, {}));\n",
             lit(e.intensity),
             e.specular_kernel(),
             sh.join(", ")

@@ -73,6 +73,9 @@ struct EnvironmentTable {
     /// Drawn where no object is seen.
     #[serde(default = "yes")]
     background: bool,
+    /// The split sum's specular scaled by Kulla & Conty's multiple-scattering compensation.
+    #[serde(default)]
+    energy_compensation: bool,
 }
 
 fn one() -> f32 {
@@ -99,6 +102,10 @@ pub struct SceneEnvironment {
     pub intensity: f32,
     pub specular: SpecularFetch,
     pub background: bool,
+    /// Whether the split sum's specular term is scaled by `energy_compensation` (Kulla & Conty
+    /// 2017, as Filament applies it to image based lighting), and the truth integrates the
+    /// same compensated lobe.
+    pub energy_compensation: bool,
     /// What loading clamped or changed (negative texels, ...).
     pub warnings: Vec<String>,
 }
@@ -111,6 +118,7 @@ impl std::fmt::Debug for SceneEnvironment {
             .field("intensity", &self.intensity)
             .field("specular", &self.specular)
             .field("background", &self.background)
+            .field("energy_compensation", &self.energy_compensation)
             .finish()
     }
 }
@@ -795,6 +803,7 @@ fn environment(scene: &Path, e: &EnvironmentTable) -> Result<SceneEnvironment, S
         intensity: e.intensity,
         specular: e.specular,
         background: e.background,
+        energy_compensation: e.energy_compensation,
         warnings: loaded.warnings,
     })
 }

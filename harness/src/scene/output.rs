@@ -390,8 +390,14 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
          standard errors of its mean){}.</p><table><tr><th>material</th><th>pixels</th>\
          <th>GPU</th><th>truth</th><th>(GPU − truth) / truth</th>{}</tr>{materials}</table>",
         if furnace.is_some() {
-            "; in the white furnace an energy-conserving BRDF would reflect the environment's \
-             radiance, so 1 − truth / radiance is the energy the single-scattering model loses"
+            if furnace.is_some_and(|e| e.energy_compensation) {
+                "; in the white furnace an energy-conserving BRDF would reflect the environment's \
+                 radiance, so 1 − truth / radiance is the energy the model loses with its \
+                 specular lobe compensated for multiple scattering"
+            } else {
+                "; in the white furnace an energy-conserving BRDF would reflect the environment's \
+                 radiance, so 1 − truth / radiance is the energy the single-scattering model loses"
+            }
         } else {
             ""
         },

@@ -530,7 +530,7 @@ pub fn render(
     let clock = std::time::Instant::now();
     let env_truth = env
         .zip(scene.environment.as_ref())
-        .map(|(t, e)| EnvironmentTruth::new(&e.cube, t.intensity));
+        .map(|(t, e)| EnvironmentTruth::new(&e.cube, t.intensity, t.energy_compensation));
     pixels.par_iter_mut().enumerate().for_each(|(i, p)| {
         if let Some(p) = p.as_mut().filter(|p| !p.background) {
             p.truth = truth(

@@ -7,11 +7,16 @@
 //! direct and unoccluded, as theirs is. An environment's is ∫ L f ⟨n·l⟩ dl over the map itself
 //! (its level 0, not the prefiltered mips the split sum reads), the GGX lobe and renormalized
 //! Burley as the split sum's terms stand for them, by multiple importance sampling of the map
-//! and the lobe (cpu_ref::truth::environment).
+//! and the lobe (cpu_ref::truth::environment). With energy compensation, the lobe the truth
+//! integrates is the compensated one, f (1 + f0 (1 − E)/E), with E(⟨n·v⟩, r) the lobe's own
+//! directional albedo by quadrature (cpu_ref::truth::albedo), not the DFG table.
+
+#![allow(non_snake_case)]
 
 use super::area::AreaLight;
 use super::compose::{lobes, shade_twin, LightTerm};
 use cpu_ref::brdf::MIN_PERCEPTUAL_ROUGHNESS;
+use cpu_ref::truth::albedo::specular_albedo;
 use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::lights::{reflected_luminance, specular_lobe, BrdfSampling, Strategy};
 use cpu_ref::truth::sampling::frame;
@@ -23,16 +28,32 @@ pub struct EnvironmentTruth<'a> {
     cube: &'a Cubemap,
     sampler: EnvironmentSampler,
     intensity: f64,
+    energy_compensation: bool,
 }
 
 impl<'a> EnvironmentTruth<'a> {
-    pub fn new(cube: &'a Cubemap, intensity: f32) -> Self {
+    pub fn new(cube: &'a Cubemap, intensity: f32, energy_compensation: bool) -> Self {
         EnvironmentTruth {
             cube,
             sampler: EnvironmentSampler::new(cube),
             intensity: intensity as f64,
+            energy_compensation,
         }
     }
+}
+
+/// Gauss–Legendre nodes per axis of the albedo quadrature behind the truth's compensation (with
+/// 8 and 32 for its error estimate, which is carried into the pixel's standard error).
+const ALBEDO_NODES: usize = 16;
+
+/// The compensation 1 + f0 (1 − E)/E of the truth's lobe per channel, and its error from the
+/// quadrature's: |d/dE| = f0/E².
+fn compensation(f0: [f64; 3], NoV: f64, perceptual_roughness: f64) -> ([f64; 3], [f64; 3]) {
+    let e = specular_albedo(perceptual_roughness, NoV, ALBEDO_NODES);
+    (
+        f0.map(|f| 1.0 + f * (1.0 - e.value) / e.value),
+        f0.map(|f| f * e.error / (e.value * e.value)),
+    )
 }
 
 /// One pixel's truth: radiance per channel and its standard error.
@@ -139,7 +160,7 @@ fn environment(e: &EnvironmentTruth, x: &[f64], samples: usize, seed: u64) -> ([
     let (metallic, roughness, reflectance) = (x[12], x[13], x[14]);
     let r = roughness.clamp(MIN_PERCEPTUAL_ROUGHNESS, 1.0);
     let (diffuse_color, f0, f90) = lobes(Vec3::new(x[9], x[10], x[11]), metallic, reflectance);
-    let s = specular_radiance(
+    let mut s = specular_radiance(
         e.cube,
         &e.sampler,
         n,
@@ -150,6 +171,16 @@ fn environment(e: &EnvironmentTruth, x: &[f64], samples: usize, seed: u64) -> ([
         samples,
         seed,
     );
+    if e.energy_compensation {
+        // ⟨n·v⟩ as the split sum clamps it; E(0) is not defined, and a view that grazing is a
+        // silhouette's last pixel
+        let NoV = (0..3).map(|i| n[i] * v[i]).sum::<f64>().clamp(1e-3, 1.0);
+        let (c, dc) = compensation(f0.to_array(), NoV, r);
+        for i in 0..3 {
+            s.std_error[i] = (c[i] * s.std_error[i]).hypot(dc[i] * s.value[i]);
+            s.value[i] *= c[i];
+        }
+    }
     let d = diffuse_radiance(
         e.cube,
         &e.sampler,
