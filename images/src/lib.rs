@@ -212,17 +212,21 @@ pub fn to_srgb8(image: &Image, exposure: f32) -> Vec<u8> {
         .rgb
         .iter()
         .flatten()
-        .map(|&c| {
-            let v = (c * exposure).clamp(0.0, 1.0);
-            let v = if v.is_nan() { 0.0 } else { v };
-            let s = if v <= 0.003_130_8 {
-                12.92 * v
-            } else {
-                1.055 * v.powf(1.0 / 2.4) - 0.055
-            };
-            (s * 255.0 + 0.5) as u8
-        })
+        .map(|&c| srgb8(c * exposure))
         .collect()
+}
+
+/// A linear value in [0, 1] (clamped; NaN as 0) as an 8-bit sRGB code (IEC 61966-2-1's
+/// transfer function, rounded to nearest).
+pub fn srgb8(linear: f32) -> u8 {
+    let v = linear.clamp(0.0, 1.0);
+    let v = if v.is_nan() { 0.0 } else { v };
+    let s = if v <= 0.003_130_8 {
+        12.92 * v
+    } else {
+        1.055 * v.powf(1.0 / 2.4) - 0.055
+    };
+    (s * 255.0 + 0.5) as u8
 }
 
 impl Image {

@@ -69,6 +69,22 @@ pub fn violations(root: &Value, schema: &Value, value: &Value, at: &str) -> Vec<
             out.push(format!("{at}: {x} < {m}"));
         }
     }
+    if let (Some(m), Some(x)) = (
+        schema.get("maximum").and_then(Value::as_f64),
+        value.as_f64(),
+    ) {
+        if x > m {
+            out.push(format!("{at}: {x} > {m}"));
+        }
+    }
+    if let (Some(m), Some(x)) = (
+        schema.get("exclusiveMinimum").and_then(Value::as_f64),
+        value.as_f64(),
+    ) {
+        if x <= m {
+            out.push(format!("{at}: {x} ≤ {m}"));
+        }
+    }
     if let Some(obj) = value.as_object() {
         let props = schema.get("properties").and_then(Value::as_object);
         for r in schema

@@ -153,6 +153,29 @@ fn a_wrong_diffuse_term_fails_the_objects_and_a_wrong_skybox_the_background() {
 }
 
 #[test]
+fn hdr_flip_sees_a_diffuse_term_off_by_pi() {
+    // the mutant of the test above: the white plastic π times too bright is plain to see, the
+    // shipped library's remaining error (the SH, the lod) is not
+    let scene = skybox_at(48, 24);
+    let flip = |source: &Source| {
+        let r = render(common::gpu(), source, &scene, SAMPLES, &|_| {}).unwrap();
+        r.flip.expect("the courtyard has light").1
+    };
+    let shipped = flip(&Source::shipped());
+    let program = mutated_library(
+        "ibl.wgsl",
+        "return e * (albedo * INV_PI);",
+        "return e * albedo;",
+    )
+    .unwrap();
+    let wrong = flip(&program.source);
+    assert!(
+        wrong.mean > 2.0 * shipped.mean && wrong.p99 > 0.5,
+        "shipped {shipped:?}, wrong {wrong:?}"
+    );
+}
+
+#[test]
 fn the_furnace_truth_is_the_lobe_albedo_by_quadrature() {
     // A white metal (f0 = f90 = 1, so F = 1) in the white furnace reflects the specular lobe's
     // directional albedo E(⟨n·v⟩), which truth::albedo integrates by a tensor rule: the

@@ -4,6 +4,7 @@
 pub mod area;
 pub mod compose;
 pub mod file;
+pub mod flip;
 pub mod gltf;
 pub mod output;
 pub mod raster;

@@ -264,6 +264,7 @@ pub fn summary(
             "face_width": e.cube.face_width(),
             "specular": e.specular,
             "background": e.background,
+            "energy_compensation": e.energy_compensation,
         })),
         "bakes": r.bakes,
         "materials": material_summaries(scene, r),
@@ -271,6 +272,7 @@ pub fn summary(
         "stable": r.stable(),
         "pixels": r.counts(),
         "truth": truth_summary(r),
+        "flip": r.flip.as_ref().map(|(_, s)| s),
         // wall times, the one field that differs between two runs of the same scene
         "timings": r.timings,
         "failing_pixels": failing,
@@ -285,7 +287,7 @@ pub fn line(r: &SceneRender) -> String {
         "{} × {}; effects {} (G-buffer {:.0} ms, their shading on the GPU {:.0} ms); {} pixels: \
          conformance {} failing, correctness {}, stability {} of {} judged, worst {:.1} ULP; \
          against the truth ({} samples), mean relative error {:.2e} where it is beyond the \
-         truth's noise ({} pixels)",
+         truth's noise ({} pixels){}",
         r.width,
         r.height,
         r.effects.join(", "),
@@ -299,7 +301,11 @@ pub fn line(r: &SceneRender) -> String {
         c.worst_ulp,
         t.samples,
         t.mean_relative_error,
-        t.significant
+        t.significant,
+        r.flip.as_ref().map_or(String::new(), |(_, f)| format!(
+            ", HDR-FLIP mean {:.4}",
+            f.mean
+        ))
     )
 }
 
@@ -441,7 +447,7 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
          </span> <span class=bar style=\"width:20px;background:{ns}\"></span>\
          <div class=ticks><span>10⁻⁴</span><span>10⁻²</span><span>1</span></div>log scale; \
          blue: within 3 standard errors of the truth</figcaption></figure>\
-         <figure><img src=\"verdicts.png\" alt=\"verdicts\"><figcaption class=\"key\">verdicts:\
+         {flip}<figure><img src=\"verdicts.png\" alt=\"verdicts\"><figcaption class=\"key\">verdicts:\
          <span style=\"background:{pass}\"></span>pass\
          <span style=\"background:{conf}\"></span>conformance\
          <span style=\"background:{corr}\"></span>correctness\
@@ -491,6 +497,36 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
         sig = t.significant,
         not_sig = t.not_significant,
         se = t.max_relative_std_error,
+        flip = r.flip.as_ref().map_or(String::new(), |(_, f)| flip_figure(f)),
+    )
+}
+
+/// The HDR-FLIP map's figure: the map, FLIP's magma scale, the statistics and the exposures.
+fn flip_figure(f: &super::flip::FlipSummary) -> String {
+    let lut = nv_flip::magma_lut().to_vec();
+    let stops: Vec<String> = (0..=8)
+        .map(|k| {
+            let i = 3 * (k * 255 / 8);
+            format!("#{:02x}{:02x}{:02x}", lut[i], lut[i + 1], lut[i + 2])
+        })
+        .collect();
+    format!(
+        "<figure><img src=\"flip.png\" alt=\"HDR-FLIP\"><figcaption>HDR-FLIP, GPU against \
+         truth<br><span class=bar style=\"background:linear-gradient(to right,{})\"></span>\
+         <div class=ticks><span>0</span><span>0.5</span><span>1</span></div>mean {:.4}, median \
+         {:.4}, 90th percentile {:.4}, 99th {:.4}, largest {:.4}; the largest LDR-FLIP over {} \
+         exposures from {:+.2} to {:+.2} stops (ACES), {:.0} pixels per degree. The truth's \
+         noise counts as error too.</figcaption></figure>",
+        stops.join(","),
+        f.mean,
+        f.median,
+        f.p90,
+        f.p99,
+        f.max,
+        f.exposures,
+        f.start_exposure,
+        f.stop_exposure,
+        f.pixels_per_degree
     )
 }
 
@@ -536,6 +572,9 @@ pub fn fill(
         write_png(&d.join("distance.png"), w, h, &im.distance).map_err(io)?;
         write_png(&d.join("verdicts.png"), w, h, &im.verdicts).map_err(io)?;
         write_png(&d.join("truth_error.png"), w, h, &im.truth_error).map_err(io)?;
+        if let Some((map, _)) = &r.flip {
+            write_png(&d.join("flip.png"), w, h, &super::flip::magma(map, w, h)).map_err(io)?;
+        }
         std::fs::write(d.join("summary.json"), summary)?;
         std::fs::write(d.join("pixels.js"), pixels_js(scene, r))?;
         std::fs::write(d.join("viewer.js"), VIEWER_JS)?;

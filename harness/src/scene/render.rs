@@ -14,6 +14,7 @@ use super::compose::{
     shade_wgsl, white, EnvironmentTerm, LightTerm, BACKGROUND, SHADE, SHADE_INPUTS,
 };
 use super::file::Scene;
+use super::flip::{hdr_flip, FlipSummary};
 use super::raster::{rasterize, ray_direction, GBuffer};
 use super::truth::{truth, EnvironmentTruth, Estimate};
 use crate::bake::{bake_dfg, prefilter_cached, DfgAxis, DFG_BAKE_SAMPLES};
@@ -75,6 +76,9 @@ pub struct SceneRender {
     /// Per pixel, top row first; `None` where no object is seen and no environment is drawn
     /// (radiance 0 on both sides).
     pub pixels: Vec<Option<Pixel>>,
+    /// HDR-FLIP of the GPU's image against the truth's, per pixel (top row first) and summed
+    /// up; `None` for an image without light.
+    pub flip: Option<(Vec<f32>, FlipSummary)>,
 }
 
 /// One bake a scene used: what it is, whether it came from the cache, and its wall time.
@@ -93,6 +97,8 @@ pub struct Timings {
     pub shade_s: f64,
     pub reference_s: f64,
     pub truth_s: f64,
+    /// HDR-FLIP of the GPU's image against the truth's.
+    pub flip_s: f64,
 }
 
 /// Counts of the verdicts over the pixels that see an object.
@@ -543,13 +549,19 @@ pub fn render(
             );
         }
     });
+    let truth_s = clock.elapsed().as_secs_f64();
+    progress("HDR-FLIP of the GPU's image against the truth's");
+    let clock = std::time::Instant::now();
+    let flip = flip_against_truth(g.width, g.height, &pixels);
     let timings = Timings {
         gbuffer_s,
         shade_s,
         reference_s,
-        truth_s: clock.elapsed().as_secs_f64(),
+        truth_s,
+        flip_s: clock.elapsed().as_secs_f64(),
     };
     Ok(SceneRender {
+        flip,
         timings,
         width: g.width,
         height: g.height,
@@ -561,6 +573,24 @@ pub fn render(
         samples,
         pixels,
     })
+}
+
+/// HDR-FLIP of the GPU's radiance against the truth's (where nothing is seen, 0 in both).
+fn flip_against_truth(
+    width: usize,
+    height: usize,
+    pixels: &[Option<Pixel>],
+) -> Option<(Vec<f32>, FlipSummary)> {
+    let image = |f: &dyn Fn(&Pixel) -> [f32; 3]| images::Image {
+        width,
+        height,
+        rgb: pixels
+            .iter()
+            .map(|p| p.as_ref().map_or([0.0; 3], f))
+            .collect(),
+    };
+    let truth = image(&|p| p.truth.radiance.map(|x| x as f32));
+    hdr_flip(&truth, &image(&|p| p.gpu))
 }
 
 /// The pixels that see no object, shaded by `shade_background` on the GPU and judged on the
