@@ -8,6 +8,7 @@ mod bench_scenes;
 mod cli_bake;
 mod cli_check;
 mod cli_eval;
+mod cli_mutate;
 mod cli_render;
 
 use clap::{Parser, Subcommand};
@@ -58,6 +59,12 @@ enum Command {
     /// the scene's shading function (the sum of its lights' kernels): an HTML report with the
     /// images, their difference and each pixel's verdict.
     Render(cli_render::RenderArgs),
+    /// Measure the checks by the wrong versions of the shader they catch: mutants generated from
+    /// its naga IR (operators swapped, comparisons moved across their boundary, literals
+    /// perturbed, sqrt and inverseSqrt exchanged, pow's exponent moved by one, max/min/clamp/
+    /// saturate guards and terms dropped), each checked like the shader on the catalog and
+    /// random cases. Killed: a verdict fails; survivors are listed with file:line:column.
+    Mutate(cli_mutate::MutateArgs),
     /// List the kernels with their signatures and documented domains.
     Kernels,
     /// Fit pbrcheck's LTC table for the rectangle light (M per perceptual roughness r and ⟨n·v⟩)
@@ -160,6 +167,7 @@ fn main() -> ExitCode {
         Command::Eval(a) => cli_eval::run(a),
         Command::Bake(a) => cli_bake::run(a),
         Command::Render(a) => cli_render::run(a),
+        Command::Mutate(a) => cli_mutate::run(a),
         Command::Bench { which } => bench::run(which),
         Command::FitLtc {
             size,

@@ -336,3 +336,47 @@ fn bench_ibl_measures_every_environment_and_method() {
     assert_eq!(code, 2);
     assert!(err.contains("--size"), "{err}");
 }
+
+#[test]
+fn mutate_scores_a_kernel_and_fails_below_the_score_asked_for() {
+    let (code, out, err) = pbrcheck(&["mutate", "--kernel", "D_GGX", "--cases", "2000", "--json"]);
+    assert_eq!(code, 0, "{out}{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let total = j["total"].as_u64().unwrap();
+    assert!(total >= 10, "{j}");
+    assert_eq!(
+        j["killed"].as_u64().unwrap()
+            + j["survivors"].as_u64().unwrap()
+            + j["stillborn"].as_u64().unwrap(),
+        total
+    );
+    assert_eq!(j["outcomes"].as_array().unwrap().len() as u64, total);
+    // a branch no case reaches: its mutants survive, and a score of 1 is not met
+    let shader = tmp(
+        "dead_branch.wgsl",
+        "const PI: f32 = 3.14159265358979;\nfn D_GGX(NoH: f32, a: f32) -> f32 {\n    \
+         if (a > 2.0) { return 0.25 * a; }\n    let a2 = a * a;\n    \
+         let f = (NoH * a2 - NoH) * NoH + 1.0;\n    return a2 / (PI * f * f);\n}\n",
+    );
+    let (code, out, err) = pbrcheck(&[
+        "mutate",
+        "--kernel",
+        "D_GGX",
+        "--cases",
+        "2000",
+        "--shader",
+        &shader,
+        "--min-score",
+        "1",
+    ]);
+    assert_eq!(code, 1, "{out}{err}");
+    assert!(
+        out.contains("survived") && out.contains("dead_branch.wgsl:3:"),
+        "{out}"
+    );
+    let (code, _, err) = pbrcheck(&["mutate", "--kernel", "D_GGX", "--min-score", "1.5"]);
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = pbrcheck(&["mutate", "--kernel", "no_such_kernel"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("no_such_kernel"), "{err}");
+}

@@ -324,3 +324,85 @@ fn an_energy_compensation_without_fresnels_bias_fails() {
     );
     assert_incorrect(&s, "energy_compensation from DFG1 alone");
 }
+
+// ---- the checks measured by their mutants (harness::mutate), on the shipped library and a
+// user's shader
+
+fn mutation_cases() -> Vec<harness::cases::Phys> {
+    let mut cases = catalog();
+    cases.extend(sample(20_000, 3));
+    cases
+}
+
+#[test]
+fn every_mutant_of_the_shipped_d_ggx_is_killed() {
+    // the checks that the mutants above hand-pick, generated: every operator, literal and
+    // guard of D_GGX changed, and each change fails a verdict (with correctness always true, or
+    // the reference's D_GGX evaluated in place of the shader's, most would survive)
+    let program = harness::shader::Program::shipped();
+    let s = harness::mutate::score::score(
+        &program,
+        &[find("D_GGX").unwrap()],
+        common::gpu(),
+        &mutation_cases(),
+        &mut |_, _, _| {},
+    )
+    .unwrap();
+    assert!(s.total >= 10, "{s:?}");
+    assert_eq!(s.killed, s.total, "{:#?}", s.outcomes);
+    assert_eq!(s.score, 1.0);
+}
+
+#[test]
+fn a_mutant_in_a_branch_no_case_reaches_survives_where_it_is() {
+    // α never exceeds 1, so nothing in the branch can be seen: its mutants survive, named by
+    // line and column; the rest of the function's are killed
+    let text = "const PI: f32 = 3.14159265358979;\n\
+                fn D_GGX(NoH: f32, a: f32) -> f32 {\n    \
+                    if (a > 2.0) {\n        return 0.25 * a;\n    }\n    \
+                    let a2 = a * a;\n    \
+                    let f = (NoH * a2 - NoH) * NoH + 1.0;\n    \
+                    return a2 / (PI * f * f);\n}\n";
+    let mut source = harness::shader::Source::new();
+    source.push("user.wgsl", text);
+    let program = harness::shader::Program::compile(source).unwrap();
+    let s = harness::mutate::score::score(
+        &program,
+        &[find("D_GGX").unwrap()],
+        common::gpu(),
+        &mutation_cases(),
+        &mut |_, _, _| {},
+    )
+    .unwrap();
+    let survivors: Vec<_> = s
+        .outcomes
+        .iter()
+        .filter(|o| matches!(o.status, harness::mutate::score::Status::Survived { .. }))
+        .map(|o| {
+            (
+                o.mutant.at.as_str(),
+                o.mutant.from.as_str(),
+                o.mutant.with.as_str(),
+            )
+        })
+        .collect();
+    assert!(
+        survivors.contains(&("user.wgsl:4:16", "0.25", "0.5f")),
+        "{survivors:?}"
+    );
+    assert!(
+        survivors.contains(&("user.wgsl:4:21", "*", "/")),
+        "{survivors:?}"
+    );
+    assert!(
+        survivors.contains(&("user.wgsl:3:11", ">", ">=")),
+        "{survivors:?}"
+    );
+    for (at, _, _) in &survivors {
+        assert!(
+            at.starts_with("user.wgsl:3:") || at.starts_with("user.wgsl:4:"),
+            "{at}"
+        );
+    }
+    assert!(s.killed >= 10 && s.score < 1.0, "{s:?}");
+}

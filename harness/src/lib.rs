@@ -10,6 +10,7 @@ pub mod environment;
 pub mod error;
 pub mod gpu;
 pub mod kernel;
+pub mod mutate;
 pub mod report;
 pub mod scene;
 pub mod shader;

@@ -104,6 +104,28 @@ impl Source {
         }
         Ok(s)
     }
+    /// The same files with the text at `range` of the composed text replaced by `with` (a
+    /// mutant): the segment that holds it grows or shrinks, the ones after it move.
+    pub fn replaced(&self, range: std::ops::Range<usize>, with: &str) -> Source {
+        let mut text = self.text.clone();
+        text.replace_range(range.clone(), with);
+        let delta = with.len() as isize - range.len() as isize;
+        let shift = |x: usize| (x as isize + delta) as usize;
+        let segments = self
+            .segments
+            .iter()
+            .map(|(f, s, e)| {
+                if *s > range.start {
+                    (f.clone(), shift(*s), shift(*e))
+                } else if *e > range.start {
+                    (f.clone(), *s, shift(*e))
+                } else {
+                    (f.clone(), *s, *e)
+                }
+            })
+            .collect();
+        Source { text, segments }
+    }
     /// The files composed, in order.
     pub fn files(&self) -> impl Iterator<Item = &Path> {
         self.segments.iter().map(|(f, _, _)| f.as_path())
