@@ -181,6 +181,7 @@ fn no_adapter_is_exit_3_with_the_install_command() {
 
 #[test]
 fn bench_lights_measures_every_method_and_rejects_bad_sizes() {
+    let dir = std::env::temp_dir().join(format!("pbrcheck-lights-{}", std::process::id()));
     let (code, out, err) = pbrcheck(&[
         "bench",
         "lights",
@@ -192,6 +193,8 @@ fn bench_lights_measures_every_method_and_rejects_bad_sizes() {
         "2",
         "2",
         "--json",
+        "--report",
+        dir.to_str().unwrap(),
     ]);
     assert_eq!(code, 0, "{err}");
     let j: serde_json::Value = serde_json::from_str(&out).unwrap();
@@ -203,6 +206,20 @@ fn bench_lights_measures_every_method_and_rejects_bad_sizes() {
     assert_eq!(
         j["lights"]["heat_maps"].as_array().unwrap().len(),
         harness::study::lights::METHODS.len()
+    );
+    // one error-against-cost plot per integral the table measures, its front marked
+    let page = std::fs::read_to_string(dir.join("lights.html")).unwrap();
+    let integrals: std::collections::BTreeSet<String> = rows
+        .iter()
+        .map(|r| format!("{}{}", r["shape"], r["lobe"]))
+        .collect();
+    assert_eq!(
+        page.matches("ns per evaluation</text>").count(),
+        integrals.len()
+    );
+    assert!(
+        page.contains("stroke=\"#c33\" stroke-width"),
+        "no front drawn"
     );
     let (code, _, err) = pbrcheck(&["bench", "lights", "--samples", "1"]);
     assert_eq!(code, 2, "{err}");

@@ -1,6 +1,6 @@
 //! index.html: opens with no server and no network (inline CSS, no scripts from elsewhere).
 
-use super::plot::heat_map_svg;
+use super::plot::{heat_map_svg, pareto_svg, CostPoint};
 use super::text::{escape, failed_verdicts, fmt_ulp, fmt_width};
 use crate::bake::BakeCheck;
 use crate::check::KernelStats;
@@ -280,13 +280,46 @@ error and are left out.</p>",
     for (s, d) in &l.distributions {
         h.push_str(&format!("<li><b>{s:?}</b>: {}</li>", escape(d)));
     }
-    h.push_str("</ul><p>Heat maps: the specular map is on the mirror direction (view and light centre at 0.6 rad, opposite), the illuminance maps with the view at 0.6 rad and a tilt of 0.5 rad; grey cells are dark.</p>");
+    h.push_str(&format!(
+        "</ul><p>Error against cost per integral: the Pareto front (red, joined) holds the \
+methods nothing beats at their cost. Hollow points are Monte Carlo on one CPU thread, a front of \
+their own (dashed): CPU and GPU nanoseconds do not compare.</p><div>{}</div>",
+        cost_plots(&l.rows)
+    ));
+    h.push_str("<p>Heat maps: the specular map is on the mirror direction (view and light centre at 0.6 rad, opposite), the illuminance maps with the view at 0.6 rad and a tilt of 0.5 rad; grey cells are dark.</p>");
     for m in &l.heat_maps {
         h.push_str("<div>");
         h.push_str(&heat_map_svg(m));
         h.push_str("</div>");
     }
     h
+}
+
+/// One error-against-cost plot per (shape, integral) of the lights' table.
+fn cost_plots(rows: &[crate::study::lights_cost::CostRow]) -> String {
+    let mut groups: Vec<(String, Vec<CostPoint>)> = vec![];
+    for r in rows {
+        let e = &r.error;
+        let key = format!("{:?}, {:?}", e.shape, e.lobe);
+        let Some((ns, cpu)) = r.gpu_ns.map(|n| (n, false)).or(r.cpu_ns.map(|n| (n, true))) else {
+            continue;
+        };
+        let point = CostPoint {
+            label: e.label.clone(),
+            ns,
+            error: e.mean_rel_error,
+            cpu,
+        };
+        match groups.iter_mut().find(|(k, _)| *k == key) {
+            Some((_, v)) => v.push(point),
+            None => groups.push((key, vec![point])),
+        }
+    }
+    groups
+        .iter()
+        .map(|(k, v)| pareto_svg(k, v))
+        .collect::<Vec<_>>()
+        .join("")
 }
 
 /// A page of its own for `pbrcheck bench lights --report`.

@@ -106,3 +106,174 @@ pub fn heat_map_svg(m: &HeatMap) -> String {
     s.push_str("</svg>");
     s
 }
+
+/// One approximation on an error-against-cost plot: its label, what one evaluation costs [ns],
+/// its error, and whether the cost is the CPU's (drawn hollow: not comparable with the GPU's).
+pub struct CostPoint {
+    pub label: String,
+    pub ns: f64,
+    pub error: f64,
+    pub cpu: bool,
+}
+
+/// Which points are on the Pareto front of error against cost: no other point is at most as
+/// costly and at most as wrong, and better in one of the two. Points of the CPU and the GPU are
+/// compared only among themselves.
+pub fn pareto_front(points: &[CostPoint]) -> Vec<bool> {
+    points
+        .iter()
+        .map(|p| {
+            !points.iter().any(|q| {
+                q.cpu == p.cpu
+                    && q.ns <= p.ns
+                    && q.error <= p.error
+                    && (q.ns < p.ns || q.error < p.error)
+            })
+        })
+        .collect()
+}
+
+/// Error against cost on log-log axes, the Pareto front joined and its points labelled in bold.
+pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
+    let points: Vec<&CostPoint> = points
+        .iter()
+        .filter(|p| p.ns > 0.0 && p.error > 0.0 && p.ns.is_finite() && p.error.is_finite())
+        .collect();
+    let (w, h, left, top, pw, ph) = (720.0, 300.0, 60.0, 28.0, 330.0, 220.0);
+    let mut s = format!(
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"{w}\" height=\"{h}\" font-family=\"sans-serif\" font-size=\"11\">\
+<text x=\"{left}\" y=\"16\" font-size=\"12\">{}</text>",
+        escape(title)
+    );
+    if points.is_empty() {
+        return s + "</svg>";
+    }
+    let decades = |v: &mut dyn Iterator<Item = f64>| {
+        let (lo, hi) = v.fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x.log10()), hi.max(x.log10()))
+        });
+        (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
+    };
+    let (x0, x1) = decades(&mut points.iter().map(|p| p.ns));
+    let (y0, y1) = decades(&mut points.iter().map(|p| p.error));
+    let px = |ns: f64| left + pw * (ns.log10() - x0) / (x1 - x0);
+    let py = |e: f64| top + ph * (1.0 - (e.log10() - y0) / (y1 - y0));
+    s.push_str(&format!(
+        "<rect x=\"{left}\" y=\"{top}\" width=\"{pw}\" height=\"{ph}\" fill=\"none\" stroke=\"#999\"/>"
+    ));
+    for d in x0 as i32..=x1 as i32 {
+        let x = px(10f64.powi(d));
+        s.push_str(&format!(
+            "<line x1=\"{x}\" y1=\"{top}\" x2=\"{x}\" y2=\"{}\" stroke=\"#eee\"/><text x=\"{x}\" y=\"{}\" text-anchor=\"middle\">10<tspan dy=\"-5\" font-size=\"8\">{d}</tspan></text>",
+            top + ph,
+            top + ph + 14.0
+        ));
+    }
+    for d in y0 as i32..=y1 as i32 {
+        let y = py(10f64.powi(d));
+        s.push_str(&format!(
+            "<line x1=\"{left}\" y1=\"{y}\" x2=\"{}\" y2=\"{y}\" stroke=\"#eee\"/><text x=\"{}\" y=\"{}\" text-anchor=\"end\">10<tspan dy=\"-5\" font-size=\"8\">{d}</tspan></text>",
+            left + pw,
+            left - 4.0,
+            y + 4.0
+        ));
+    }
+    s.push_str(&format!(
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">ns per evaluation</text>\
+<text x=\"14\" y=\"{}\" transform=\"rotate(-90 14 {})\" text-anchor=\"middle\">mean relative error</text>",
+        left + pw / 2.0,
+        top + ph + 30.0,
+        top + ph / 2.0,
+        top + ph / 2.0
+    ));
+    let owned: Vec<CostPoint> = points
+        .iter()
+        .map(|p| CostPoint {
+            label: p.label.clone(),
+            ns: p.ns,
+            error: p.error,
+            cpu: p.cpu,
+        })
+        .collect();
+    let front = pareto_front(&owned);
+    for cpu in [false, true] {
+        let mut on: Vec<&CostPoint> = owned
+            .iter()
+            .zip(&front)
+            .filter(|(p, &f)| f && p.cpu == cpu)
+            .map(|(p, _)| p)
+            .collect();
+        on.sort_by(|a, b| a.ns.total_cmp(&b.ns));
+        let path: Vec<String> = on
+            .iter()
+            .map(|p| format!("{:.1},{:.1}", px(p.ns), py(p.error)))
+            .collect();
+        if path.len() > 1 {
+            s.push_str(&format!(
+                "<polyline points=\"{}\" fill=\"none\" stroke=\"#c33\" stroke-width=\"1.5\"{}/>",
+                path.join(" "),
+                if cpu { " stroke-dasharray=\"4 3\"" } else { "" }
+            ));
+        }
+    }
+    for (k, (p, &f)) in owned.iter().zip(&front).enumerate() {
+        let (x, y) = (px(p.ns), py(p.error));
+        let fill = if p.cpu {
+            "none"
+        } else if f {
+            "#c33"
+        } else {
+            "#36c"
+        };
+        let stroke = if f { "#c33" } else { "#36c" };
+        s.push_str(&format!(
+            "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"4\" fill=\"{fill}\" stroke=\"{stroke}\"><title>{}: {:.1} ns, {:.2e}</title></circle>",
+            escape(&p.label),
+            p.ns,
+            p.error
+        ));
+        // labels in a column on the right, each joined to its point
+        let ly = top + 10.0 + k as f64 * (ph / owned.len().max(1) as f64);
+        s.push_str(&format!(
+            "<line x1=\"{x:.1}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{}\"{}>{}</text>",
+            left + pw + 8.0,
+            ly - 3.0,
+            left + pw + 10.0,
+            ly,
+            if f { " font-weight=\"bold\"" } else { "" },
+            escape(&p.label)
+        ));
+    }
+    s.push_str("</svg>");
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn p(label: &str, ns: f64, error: f64, cpu: bool) -> CostPoint {
+        CostPoint {
+            label: label.into(),
+            ns,
+            error,
+            cpu,
+        }
+    }
+
+    #[test]
+    fn the_front_keeps_what_nothing_beats_at_its_cost() {
+        let points = [
+            p("cheap, rough", 1.0, 1e-1, false),
+            p("dominated", 2.0, 2e-1, false),
+            p("dear, exact", 10.0, 1e-3, false),
+            p("same cost, worse", 10.0, 1e-2, false),
+            // the CPU's point is better than every GPU point but is its own front
+            p("monte carlo", 0.5, 1e-4, true),
+        ];
+        assert_eq!(pareto_front(&points), [true, false, true, false, true]);
+        let svg = pareto_svg("t", &points);
+        assert_eq!(svg.matches("<circle").count(), 5);
+        assert_eq!(svg.matches("font-weight=\"bold\"").count(), 3);
+    }
+}
