@@ -19,6 +19,10 @@ pub struct ScenesArgs {
     /// The truth's iterations per area light and pixel (1 to 65536).
     #[arg(long, default_value_t = 64, value_parser = crate::count(1, 1 << 16))]
     pub samples: usize,
+    /// Also measure the truth's convergence: its RMSE at 1/8, 1/4, 1/2 and all of --samples
+    /// against a render at 16 times --samples, with each one's time (five more renders a scene).
+    #[arg(long)]
+    pub convergence: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -34,6 +38,55 @@ fn peak_mib() -> Option<f64> {
     Some(kib / 1024.0)
 }
 
+/// Rec. 709 luminance of each pixel's truth that sees an object (0 elsewhere).
+fn truth_luminance(r: &harness::scene::SceneRender) -> Vec<f64> {
+    r.pixels
+        .iter()
+        .map(|p| {
+            p.as_ref().filter(|p| !p.background).map_or(0.0, |p| {
+                let t = p.truth.radiance;
+                0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]
+            })
+        })
+        .collect()
+}
+
+/// The truth's RMSE (luminance, relative to the reference's mean over the lit object pixels)
+/// at 1/8, 1/4, 1/2 and 1 of `samples`, against the truth at 16 × `samples`, with each render's
+/// truth time. Each pixel's estimator is seeded alike at every count, so an estimate at n
+/// samples shares its first samples with the reference's: its expected squared error is
+/// σ² (1/n − 1/16n) per pixel, and the RMSE falls as 1/√n down to the reference's own noise.
+fn convergence(
+    gpu: &harness::gpu::Gpu,
+    library: &Source,
+    scene: &harness::scene::Scene,
+    samples: usize,
+) -> Result<serde_json::Value, Error> {
+    let reference = render(gpu, library, scene, 16 * samples, &|_| {})?;
+    let y_ref = truth_luminance(&reference);
+    let lit: Vec<usize> = (0..y_ref.len()).filter(|&i| y_ref[i] > 0.0).collect();
+    let mean = lit.iter().map(|&i| y_ref[i]).sum::<f64>() / lit.len().max(1) as f64;
+    let mut points = vec![];
+    for k in [8, 4, 2, 1] {
+        let n = (samples / k).max(1);
+        let r = render(gpu, library, scene, n, &|_| {})?;
+        let y = truth_luminance(&r);
+        let sq = lit.iter().map(|&i| (y[i] - y_ref[i]).powi(2)).sum::<f64>();
+        let rmse = (sq / lit.len().max(1) as f64).sqrt() / mean.max(f64::MIN_POSITIVE);
+        points.push(serde_json::json!({
+            "samples": n,
+            "truth_ms": 1e3 * r.timings.truth_s,
+            "relative_rmse": rmse,
+        }));
+    }
+    Ok(serde_json::json!({
+        "reference_samples": 16 * samples,
+        "reference_truth_ms": 1e3 * reference.timings.truth_s,
+        "lit_pixels": lit.len(),
+        "points": points,
+    }))
+}
+
 pub fn run(a: ScenesArgs) -> Result<u8, Error> {
     let scenes = load_scenes(&a.scenes, Some(&a.size))?;
     let gpu = open_gpu(&a.gpu)?;
@@ -47,7 +100,15 @@ pub fn run(a: ScenesArgs) -> Result<u8, Error> {
         let t = r.timings;
         let pixels = r.counts().pixels;
         let total = t.gbuffer_s + t.shade_s + t.reference_s;
+        let converging = if a.convergence {
+            Some(with_spinner(&format!("{name}: the truth's convergence "), |_| {
+                convergence(&gpu, &library, scene, a.samples)
+            })?)
+        } else {
+            None
+        };
         rows.push(serde_json::json!({
+            "convergence": converging,
             "scene": name,
             "size": [r.width, r.height],
             "pixels": pixels,
@@ -95,6 +156,28 @@ pub fn run(a: ScenesArgs) -> Result<u8, Error> {
             ms("truth_ms"),
             r["checked_pixels_per_s"].as_f64().unwrap_or(0.0),
             r["peak_mib"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    for r in rows.iter().filter(|r| !r["convergence"].is_null()) {
+        let c = &r["convergence"];
+        let points: Vec<String> = c["points"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|p| {
+                format!(
+                    "{} samples {:.2e} ({:.0} ms)",
+                    p["samples"],
+                    p["relative_rmse"].as_f64().unwrap_or(f64::NAN),
+                    p["truth_ms"].as_f64().unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        outln!(
+            "{}: the truth's RMSE against {} samples: {}",
+            r["scene"].as_str().unwrap_or(""),
+            c["reference_samples"],
+            points.join(", ")
         );
     }
     outln!(

@@ -49,14 +49,18 @@ fn check_passes_and_writes_a_report() {
     let found = common::schema::violations(&root, &root, &broken, "");
     assert_eq!(found.len(), 3, "{found:?}");
     // What the area lights' approximations and image based lighting cost, with their heat maps
-    // (IBL: the mirror and the dominant direction for each environment).
+    // (IBL: the mirror and the dominant direction for each environment) and the lights' error
+    // against cost, a plot per integral.
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
+    let cost_plots = index.matches("ns per evaluation</text>").count();
+    assert!(cost_plots > 0);
     assert!(
         index.contains("What accuracy costs: area lights")
             && index.contains("What accuracy costs: image based lighting")
             && index.matches("<svg").count()
                 == harness::study::lights::METHODS.len()
                     + 2 * harness::study::ibl::ENVIRONMENTS.len()
+                    + cost_plots
     );
     // The worst case's CSV reproduces with eval.
     let csv = dir.join("worst-D_GGX_Lagrange.csv");

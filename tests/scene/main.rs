@@ -651,6 +651,50 @@ fn bench_scenes_measures_each_renderer() {
 }
 
 #[test]
+fn the_truths_rmse_falls_as_one_over_the_root_of_its_samples() {
+    // Each pixel's estimator is seeded alike at every count, so at n samples it shares its first
+    // n with the reference's 16 × 64: its squared error is σ² (1/n − 1/1024), and the RMSE at 8
+    // samples over the RMSE at 64 is √((1/8 − 1/1024) / (1/64 − 1/1024)) = 2.91 whatever each
+    // pixel's σ. The band: four of the ratio's relative sampling error over N lit pixels,
+    // √2 · ½√(2/N_eff) each, with N_eff = N/4 for pixels of unequal variance: 8/√N.
+    let scene = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/furnace.toml");
+    let (code, out, err) = common::pbrcheck(&[
+        "bench",
+        "scenes",
+        scene,
+        "--size",
+        "48",
+        "48",
+        "--samples",
+        "64",
+        "--convergence",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let c = &j["scenes"][0]["convergence"];
+    assert_eq!(c["reference_samples"], 1024);
+    let n = c["lit_pixels"].as_f64().unwrap();
+    assert!(n >= 500.0, "{c}");
+    let rmse: Vec<f64> = c["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["relative_rmse"].as_f64().unwrap())
+        .collect();
+    assert_eq!(rmse.len(), 4);
+    assert!(rmse.windows(2).all(|w| w[1] < w[0]), "{rmse:?}");
+    let expected = ((1.0 / 8.0 - 1.0 / 1024.0) / (1.0 / 64.0 - 1.0 / 1024.0) as f64).sqrt();
+    let ratio = rmse[0] / rmse[3];
+    let band = 8.0 / n.sqrt();
+    assert!(
+        (ratio / expected - 1.0).abs() <= band,
+        "ratio {ratio:.3}, expected {expected:.3} ± {:.0}%",
+        100.0 * band
+    );
+}
+
+#[test]
 fn objects_with_errors_name_their_line_and_column() {
     let base = "[camera]\nposition = [0.0, 1.0, 5.0]\ntarget = [0.0, 0.0, 0.0]\nsize = [8, 8]\n\n\
                 [[material]]\nname = \"m\"\nbase_color = [0.5, 0.5, 0.5]\nroughness = 0.5\n\n";
