@@ -23,6 +23,10 @@ pub struct ScenesArgs {
     /// against a render at 16 times --samples, with each one's time (five more renders a scene).
     #[arg(long)]
     pub convergence: bool,
+    /// Also measure what each effect costs the GPU: the shading pass's time (median of 3 renders)
+    /// of the scene, and of the scene without each light and without its environment.
+    #[arg(long)]
+    pub per_effect: bool,
     /// Print JSON instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -87,6 +91,53 @@ fn convergence(
     }))
 }
 
+/// The GPU shading pass's time of `scene` in ms, median of three renders.
+fn shade_ms(
+    gpu: &harness::gpu::Gpu,
+    library: &Source,
+    scene: &harness::scene::Scene,
+) -> Result<f64, Error> {
+    let mut t = (0..3)
+        .map(|_| render(gpu, library, scene, 1, &|_| {}).map(|r| 1e3 * r.timings.shade_s))
+        .collect::<Result<Vec<_>, _>>()?;
+    t.sort_by(f64::total_cmp);
+    Ok(t[1])
+}
+
+/// Per effect, what removing it saves the GPU's shading pass: each light (by its kind and
+/// place in the file) and the environment.
+fn per_effect(
+    gpu: &harness::gpu::Gpu,
+    library: &Source,
+    scene: &harness::scene::Scene,
+) -> Result<serde_json::Value, Error> {
+    let full = shade_ms(gpu, library, scene)?;
+    let mut effects = vec![];
+    for i in 0..scene.lights.len() {
+        let mut without = scene.clone();
+        let light = without.lights.remove(i);
+        let kind = format!("{light:?}");
+        let kind = kind.split([' ', '{']).next().unwrap_or("").to_lowercase();
+        let ms = shade_ms(gpu, library, &without)?;
+        effects.push(serde_json::json!({
+            "effect": format!("light {} ({kind})", i + 1),
+            "without_ms": ms,
+            "saves_ms": full - ms,
+        }));
+    }
+    if scene.environment.is_some() {
+        let mut without = scene.clone();
+        without.environment = None;
+        let ms = shade_ms(gpu, library, &without)?;
+        effects.push(serde_json::json!({
+            "effect": "environment",
+            "without_ms": ms,
+            "saves_ms": full - ms,
+        }));
+    }
+    Ok(serde_json::json!({ "shade_ms": full, "effects": effects }))
+}
+
 pub fn run(a: ScenesArgs) -> Result<u8, Error> {
     let scenes = load_scenes(&a.scenes, Some(&a.size))?;
     let gpu = open_gpu(&a.gpu)?;
@@ -101,13 +152,23 @@ pub fn run(a: ScenesArgs) -> Result<u8, Error> {
         let pixels = r.counts().pixels;
         let total = t.gbuffer_s + t.shade_s + t.reference_s;
         let converging = if a.convergence {
-            Some(with_spinner(&format!("{name}: the truth's convergence "), |_| {
-                convergence(&gpu, &library, scene, a.samples)
-            })?)
+            Some(with_spinner(
+                &format!("{name}: the truth's convergence "),
+                |_| convergence(&gpu, &library, scene, a.samples),
+            )?)
+        } else {
+            None
+        };
+        let effects = if a.per_effect {
+            Some(with_spinner(
+                &format!("{name}: each effect's GPU time "),
+                |_| per_effect(&gpu, &library, scene),
+            )?)
         } else {
             None
         };
         rows.push(serde_json::json!({
+            "per_effect": effects,
             "convergence": converging,
             "scene": name,
             "size": [r.width, r.height],
@@ -156,6 +217,27 @@ pub fn run(a: ScenesArgs) -> Result<u8, Error> {
             ms("truth_ms"),
             r["checked_pixels_per_s"].as_f64().unwrap_or(0.0),
             r["peak_mib"].as_f64().unwrap_or(f64::NAN)
+        );
+    }
+    for r in rows.iter().filter(|r| !r["per_effect"].is_null()) {
+        let e = &r["per_effect"];
+        let parts: Vec<String> = e["effects"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .map(|x| {
+                format!(
+                    "{} {:.1} ms",
+                    x["effect"].as_str().unwrap_or(""),
+                    x["saves_ms"].as_f64().unwrap_or(f64::NAN)
+                )
+            })
+            .collect();
+        outln!(
+            "{}: GPU shading {:.1} ms; without each effect it saves: {}",
+            r["scene"].as_str().unwrap_or(""),
+            e["shade_ms"].as_f64().unwrap_or(f64::NAN),
+            parts.join(", ")
         );
     }
     for r in rows.iter().filter(|r| !r["convergence"].is_null()) {

@@ -646,6 +646,33 @@ fn bench_scenes_measures_each_renderer() {
         assert!(row[k].as_f64().unwrap() > 0.0, "{k}: {row}");
     }
     assert!(row["checked_pixels_per_s"].as_f64().unwrap() > 0.0);
+    assert!(row["per_effect"].is_null() && row["convergence"].is_null());
+    // each effect's GPU time: one entry per light and for the environment
+    let sun = concat!(env!("CARGO_MANIFEST_DIR"), "/scenes/sun_environment.toml");
+    let (code, out, err) = common::pbrcheck(&[
+        "bench",
+        "scenes",
+        scene,
+        sun,
+        "--size",
+        "16",
+        "8",
+        "--per-effect",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let j: serde_json::Value = serde_json::from_str(&out).unwrap();
+    let effects = |k: usize| -> Vec<String> {
+        j["scenes"][k]["per_effect"]["effects"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|e| e["effect"].as_str().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(effects(0), ["light 1 (sphere)"]);
+    assert_eq!(effects(1), ["environment"]);
+    assert!(j["scenes"][0]["per_effect"]["shade_ms"].as_f64().unwrap() > 0.0);
     let (code, _, _) = common::pbrcheck(&["bench", "scenes", scene, "--size", "0", "12"]);
     assert_eq!(code, 2);
 }
