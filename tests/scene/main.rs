@@ -711,7 +711,7 @@ fn the_truths_rmse_falls_as_one_over_the_root_of_its_samples() {
         .collect();
     assert_eq!(rmse.len(), 4);
     assert!(rmse.windows(2).all(|w| w[1] < w[0]), "{rmse:?}");
-    let expected = ((1.0 / 8.0 - 1.0 / 1024.0) / (1.0 / 64.0 - 1.0 / 1024.0) as f64).sqrt();
+    let expected = ((1.0f64 / 8.0 - 1.0 / 1024.0) / (1.0 / 64.0 - 1.0 / 1024.0)).sqrt();
     let ratio = rmse[0] / rmse[3];
     let band = 8.0 / n.sqrt();
     assert!(
