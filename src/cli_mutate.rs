@@ -92,9 +92,9 @@ pub fn run(a: MutateArgs) -> Result<u8, Error> {
             );
         }
         for o in &s.outcomes {
-            if let Status::Survived { kernels, .. } = &o.status {
+            if let Status::Survived { kernels, why, .. } = &o.status {
                 outln!(
-                    "survived  {}  {}: {:?} → {:?} ({}; {})",
+                    "survived  {}  {}: {:?} → {:?} ({}; {})\n          {why}",
                     o.mutant.at,
                     o.mutant.function,
                     o.mutant.from,

@@ -404,5 +404,41 @@ fn a_mutant_in_a_branch_no_case_reaches_survives_where_it_is() {
             "{at}"
         );
     }
+    // and each is said to be unreached: no case's GPU result changed
+    for o in &s.outcomes {
+        if let harness::mutate::score::Status::Survived { changed, why, .. } = &o.status {
+            assert_eq!(*changed, 0, "{}: {why}", o.mutant.at);
+        }
+    }
     assert!(s.killed >= 10 && s.score < 1.0, "{s:?}");
+}
+
+#[test]
+fn a_mutant_that_leaves_cases_unjudged_is_said_to() {
+    // The verdicts' hole of docs/FINDINGS.md ("What the mutants found"): the sphere light's
+    // horizon branch with sin θ = √(−1 − cos²θ) makes its 3 397 horizon cases unjudged, and
+    // survives; the survivor says so. (When an undefined mathematics fails correctness, this
+    // mutant is killed and the test is to be turned round.)
+    let program = harness::shader::Program::shipped();
+    let s = harness::mutate::score::score(
+        &program,
+        &[find("sphere_light_illuminance").unwrap()],
+        common::gpu(),
+        &mutation_cases(),
+        &mut |_, _, _| {},
+    )
+    .unwrap();
+    let horizon = s
+        .outcomes
+        .iter()
+        .find(|o| {
+            o.mutant.from == "1.0" && o.mutant.with == "(-1.0f)" && o.mutant.at.ends_with(":42:26")
+        })
+        .expect("the horizon branch's sin θ mutant");
+    match &horizon.status {
+        harness::mutate::score::Status::Survived { why, changed, .. } => {
+            assert!(*changed > 0 && why.contains("more cases unjudged"), "{why}")
+        }
+        other => panic!("{other:?}"),
+    }
 }

@@ -6,7 +6,7 @@
 
 use super::{mutants_of, Mutant};
 use crate::cases::Phys;
-use crate::check::{check_cases, KernelStats};
+use crate::check::{arguments, check_cases, prepare, KernelStats};
 use crate::gpu::Gpu;
 use crate::kernel::Kernel;
 use crate::shader::Program;
@@ -22,8 +22,16 @@ pub enum Status {
         verdict: &'static str,
         failing: u64,
     },
-    /// Every kernel that reaches it passed every case.
-    Survived { kernels: Vec<String>, cases: u64 },
+    /// Every kernel that reaches it passed every case. `changed`: on how many cases the first
+    /// kernel's GPU result differs from the unmutated program's (0: the change is never
+    /// reached, or rounds away), and by how much at most, relatively; `why` says it in words.
+    Survived {
+        kernels: Vec<String>,
+        cases: u64,
+        changed: usize,
+        max_relative_change: f64,
+        why: String,
+    },
     /// It does not compile.
     Stillborn { error: String },
 }
@@ -66,6 +74,57 @@ fn killed_by(s: &KernelStats) -> Option<(&'static str, u64)> {
     None
 }
 
+/// On how many of `cases` the GPU's result of `kernel` differs between `program` and
+/// `mutated` (any bit of any component), and the largest relative difference there.
+fn gpu_changes(
+    kernel: Kernel,
+    program: &Program,
+    mutated: &Program,
+    gpu: &Gpu,
+    cases: &[Phys],
+) -> Result<(usize, f64), Error> {
+    let a = arguments(&kernel, cases);
+    let n = a.kept.len();
+    if n == 0 {
+        return Ok((0, 0.0));
+    }
+    let before = prepare(kernel, program, gpu)?.run_gpu(gpu, &a.args, n);
+    let after = prepare(kernel, mutated, gpu)?.run_gpu(gpu, &a.args, n);
+    let stride = before.len() / n;
+    let (mut changed, mut largest) = (0, 0f64);
+    for (b, m) in before.chunks(stride).zip(after.chunks(stride)) {
+        if b.iter().zip(m).any(|(x, y)| x.to_bits() != y.to_bits()) {
+            changed += 1;
+            for (&x, &y) in b.iter().zip(m) {
+                let scale = x.abs().max(y.abs()) as f64;
+                if scale > 0.0 {
+                    largest = largest.max((x as f64 - y as f64).abs() / scale);
+                }
+            }
+        }
+    }
+    Ok((changed, largest))
+}
+
+/// Why a survivor was not seen, from what it changed on the GPU and how many more cases its
+/// check left unjudged than the unmutated one.
+fn why(changed: usize, largest: f64, more_unjudged: u64) -> String {
+    if changed == 0 {
+        "no case's GPU result changed: never reached by the cases, or rounded away".into()
+    } else if more_unjudged > 0 {
+        format!(
+            "changed {changed} cases' GPU results, by {largest:.1e} relative at most, and left \
+             {more_unjudged} more cases unjudged: outside the documented domain the mutant's \
+             envelope or mathematics has no bound there, and no verdict is given"
+        )
+    } else {
+        format!(
+            "changed {changed} cases' GPU results, by {largest:.1e} relative at most: inside the \
+             mutant's own envelope, overlapping the reference, and stable or outside the domain"
+        )
+    }
+}
+
 /// Mutate the functions each of `kernels` reaches in `program` and check every mutant on
 /// `cases`; `progress(done, total)` after each mutant.
 pub fn score(
@@ -81,11 +140,14 @@ pub fn score(
     };
     // each mutant once, with the kernels that reach it
     let mut unique: Vec<(Mutant, Vec<usize>)> = vec![];
+    let mut unjudged = vec![0; kernels.len()];
     for (k, kernel) in kernels.iter().enumerate() {
-        if !check_cases(*kernel, program, gpu, cases)?.pass() {
+        let stats = check_cases(*kernel, program, gpu, cases)?;
+        if !stats.pass() {
             out.failing_unmutated.push(kernel.name.to_string());
             continue;
         }
+        unjudged[k] = stats.unjudged;
         for m in mutants_of(program, kernel.name)? {
             match unique
                 .iter_mut()
@@ -103,7 +165,7 @@ pub fn score(
                 error: e.to_string().lines().next().unwrap_or("").to_string(),
             },
             Ok(mutated) => {
-                let mut status = None;
+                let (mut status, mut more_unjudged) = (None, 0);
                 for &k in &reaching {
                     let s = match check_cases(kernels[k], &mutated, gpu, cases) {
                         Ok(s) => s,
@@ -118,6 +180,7 @@ pub fn score(
                             break;
                         }
                     };
+                    more_unjudged = more_unjudged.max(s.unjudged.saturating_sub(unjudged[k]));
                     if let Some((verdict, failing)) = killed_by(&s) {
                         status = Some(Status::Killed {
                             kernel: kernels[k].name.to_string(),
@@ -127,10 +190,20 @@ pub fn score(
                         break;
                     }
                 }
-                status.unwrap_or_else(|| Status::Survived {
-                    kernels: reaching.iter().map(|&k| kernels[k].name.into()).collect(),
-                    cases: cases.len() as u64,
-                })
+                match status {
+                    Some(s) => s,
+                    None => {
+                        let (changed, largest) =
+                            gpu_changes(kernels[reaching[0]], program, &mutated, gpu, cases)?;
+                        Status::Survived {
+                            kernels: reaching.iter().map(|&k| kernels[k].name.into()).collect(),
+                            cases: cases.len() as u64,
+                            changed,
+                            max_relative_change: largest,
+                            why: why(changed, largest, more_unjudged),
+                        }
+                    }
+                }
             }
         };
         match status {
