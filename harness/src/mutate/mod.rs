@@ -98,7 +98,7 @@ pub fn mutants(program: &Program, functions: &[Handle<Function>]) -> Vec<Mutant>
                         add("literal", r.clone(), literal(v, false));
                     }
                 }
-                Expression::Math { fun, arg, .. } => {
+                Expression::Math { fun, .. } => {
                     let call = &text[r.clone()];
                     let Some(args) = call_arguments(call) else {
                         continue;
@@ -114,12 +114,10 @@ pub fn mutants(program: &Program, functions: &[Handle<Function>]) -> Vec<Mutant>
                         MathFunction::InverseSqrt => {
                             add("built-in", r.start..r.start + name_end, "sqrt".into())
                         }
-                        MathFunction::Max | MathFunction::Min | MathFunction::Clamp => {
-                            if let Some(a) = first {
-                                add("guard", r.clone(), format!("({a})"));
-                            }
-                        }
-                        MathFunction::Saturate => {
+                        MathFunction::Max
+                        | MathFunction::Min
+                        | MathFunction::Clamp
+                        | MathFunction::Saturate => {
                             if let Some(a) = first {
                                 add("guard", r.clone(), format!("({a})"));
                             }
@@ -137,7 +135,6 @@ pub fn mutants(program: &Program, functions: &[Handle<Function>]) -> Vec<Mutant>
                         }
                         _ => {}
                     }
-                    let _ = arg;
                 }
                 _ => {}
             }
