@@ -61,9 +61,10 @@ enum Command {
     Render(cli_render::RenderArgs),
     /// Measure the checks by the wrong versions of the shader they catch: mutants generated from
     /// its naga IR (operators swapped, comparisons moved across their boundary, literals
-    /// perturbed, sqrt and inverseSqrt exchanged, pow's exponent moved by one, max/min/clamp/
-    /// saturate guards and terms dropped), each checked like the shader on the catalog and
-    /// random cases. Killed: a verdict fails; survivors are listed with file:line:column.
+    /// perturbed, sqrt and inverseSqrt exchanged, pow's exponent moved by one, the guards max,
+    /// min, clamp and saturate dropped, terms dropped), each checked like the shader on the
+    /// catalog and random cases. Killed: a verdict fails; survivors are listed with
+    /// file:line:column and why no verdict saw them.
     Mutate(cli_mutate::MutateArgs),
     /// List the kernels with their signatures and documented domains.
     Kernels,
