@@ -49,11 +49,15 @@ fn check_passes_and_writes_a_report() {
     let found = common::schema::violations(&root, &root, &broken, "");
     assert_eq!(found.len(), 3, "{found:?}");
     // What the area lights' approximations and image based lighting cost, with their heat maps
-    // (IBL: the mirror and the dominant direction for each environment) and the lights' error
-    // against cost, a plot per integral.
+    // (IBL: the mirror and the dominant direction for each environment), the lights' error
+    // against cost, a plot per integral, and the prefiltered radiance's against its bake time.
     let index = std::fs::read_to_string(dir.join("index.html")).unwrap();
-    let cost_plots = index.matches("ns per evaluation</text>").count();
-    assert!(cost_plots > 0);
+    let (light_plots, bake_plots) = (
+        index.matches("ns per evaluation</text>").count(),
+        index.matches("GPU ms per bake</text>").count(),
+    );
+    assert!(light_plots > 0 && bake_plots > 0);
+    let cost_plots = light_plots + bake_plots;
     assert!(
         index.contains("What accuracy costs: area lights")
             && index.contains("What accuracy costs: image based lighting")

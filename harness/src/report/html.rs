@@ -306,7 +306,7 @@ fn cost_plots(rows: &[crate::study::lights_cost::CostRow]) -> String {
         };
         let point = CostPoint {
             label: e.label.clone(),
-            ns,
+            cost: ns,
             error: e.mean_rel_error,
             cpu,
         };
@@ -317,7 +317,7 @@ fn cost_plots(rows: &[crate::study::lights_cost::CostRow]) -> String {
     }
     groups
         .iter()
-        .map(|(k, v)| pareto_svg(k, v))
+        .map(|(k, v)| pareto_svg(k, "ns per evaluation", v))
         .collect::<Vec<_>>()
         .join("")
 }
@@ -366,8 +366,29 @@ levels (GPU: median of 3 runs; CPU: the f64 twin on all cores).</p><table><tr><t
             escape(&r.environment), r.samples, r.mean_rel_error, r.p95_rel_error, r.gpu_bake_ms, r.cpu_bake_ms
         ));
     }
+    h.push_str("</table><p>Error against the GPU's bake time per environment, the Pareto front in red:</p><div>");
+    let mut environments: Vec<&str> = c.ld.iter().map(|r| r.environment.as_str()).collect();
+    environments.dedup();
+    for e in environments {
+        let points: Vec<CostPoint> =
+            c.ld.iter()
+                .filter(|r| r.environment == e)
+                .map(|r| CostPoint {
+                    label: format!("{} samples", r.samples),
+                    cost: r.gpu_bake_ms,
+                    error: r.mean_rel_error,
+                    cpu: false,
+                })
+                .collect();
+        h.push_str(&pareto_svg(
+            &format!("prefiltered radiance, {e}"),
+            "GPU ms per bake",
+            &points,
+        ));
+    }
+    h.push_str("</div>");
     h.push_str(&format!(
-        "</table><h3>The DFG table against its resolution</h3><p>Absolute error of a bilinear fetch against \
+        "<h3>The DFG table against its resolution</h3><p>Absolute error of a bilinear fetch against \
 <code>dfg_integrals</code> at {} points, over {} random (⟨n·v⟩, r) in [0.02, 1] × [0.05, 1]; the \
 second coordinate linear in r or in α = r².</p><table><tr><th>size</th><th class=l>axis</th><th>mean DFG1</th><th>mean DFG2</th><th>mean Burley</th><th>max DFG1</th><th>max DFG2</th><th>max Burley</th><th>GPU bake ms</th></tr>",
         c.dfg_reference_samples, s.dfg_points

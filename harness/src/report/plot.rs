@@ -107,11 +107,12 @@ pub fn heat_map_svg(m: &HeatMap) -> String {
     s
 }
 
-/// One approximation on an error-against-cost plot: its label, what one evaluation costs [ns],
-/// its error, and whether the cost is the CPU's (drawn hollow: not comparable with the GPU's).
+/// One approximation on an error-against-cost plot: its label, what it costs (in the plot's
+/// unit), its error, and whether the cost is the CPU's (drawn hollow: not comparable with the
+/// GPU's).
 pub struct CostPoint {
     pub label: String,
-    pub ns: f64,
+    pub cost: f64,
     pub error: f64,
     pub cpu: bool,
 }
@@ -125,19 +126,20 @@ pub fn pareto_front(points: &[CostPoint]) -> Vec<bool> {
         .map(|p| {
             !points.iter().any(|q| {
                 q.cpu == p.cpu
-                    && q.ns <= p.ns
+                    && q.cost <= p.cost
                     && q.error <= p.error
-                    && (q.ns < p.ns || q.error < p.error)
+                    && (q.cost < p.cost || q.error < p.error)
             })
         })
         .collect()
 }
 
-/// Error against cost on log-log axes, the Pareto front joined and its points labelled in bold.
-pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
+/// Error against cost on log-log axes, the cost axis labelled `cost_label`, the Pareto front
+/// joined and its points labelled in bold.
+pub fn pareto_svg(title: &str, cost_label: &str, points: &[CostPoint]) -> String {
     let points: Vec<&CostPoint> = points
         .iter()
-        .filter(|p| p.ns > 0.0 && p.error > 0.0 && p.ns.is_finite() && p.error.is_finite())
+        .filter(|p| p.cost > 0.0 && p.error > 0.0 && p.cost.is_finite() && p.error.is_finite())
         .collect();
     let (w, h, left, top, pw, ph) = (720.0, 300.0, 60.0, 28.0, 330.0, 220.0);
     let mut s = format!(
@@ -154,7 +156,7 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
         });
         (lo.floor(), hi.ceil().max(lo.floor() + 1.0))
     };
-    let (x0, x1) = decades(&mut points.iter().map(|p| p.ns));
+    let (x0, x1) = decades(&mut points.iter().map(|p| p.cost));
     let (y0, y1) = decades(&mut points.iter().map(|p| p.error));
     let px = |ns: f64| left + pw * (ns.log10() - x0) / (x1 - x0);
     let py = |e: f64| top + ph * (1.0 - (e.log10() - y0) / (y1 - y0));
@@ -179,10 +181,11 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
         ));
     }
     s.push_str(&format!(
-        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">ns per evaluation</text>\
+        "<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\
 <text x=\"14\" y=\"{}\" transform=\"rotate(-90 14 {})\" text-anchor=\"middle\">mean relative error</text>",
         left + pw / 2.0,
         top + ph + 30.0,
+        escape(cost_label),
         top + ph / 2.0,
         top + ph / 2.0
     ));
@@ -190,7 +193,7 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
         .iter()
         .map(|p| CostPoint {
             label: p.label.clone(),
-            ns: p.ns,
+            cost: p.cost,
             error: p.error,
             cpu: p.cpu,
         })
@@ -203,10 +206,10 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
             .filter(|(p, &f)| f && p.cpu == cpu)
             .map(|(p, _)| p)
             .collect();
-        on.sort_by(|a, b| a.ns.total_cmp(&b.ns));
+        on.sort_by(|a, b| a.cost.total_cmp(&b.cost));
         let path: Vec<String> = on
             .iter()
-            .map(|p| format!("{:.1},{:.1}", px(p.ns), py(p.error)))
+            .map(|p| format!("{:.1},{:.1}", px(p.cost), py(p.error)))
             .collect();
         if path.len() > 1 {
             s.push_str(&format!(
@@ -217,7 +220,7 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
         }
     }
     for (k, (p, &f)) in owned.iter().zip(&front).enumerate() {
-        let (x, y) = (px(p.ns), py(p.error));
+        let (x, y) = (px(p.cost), py(p.error));
         let fill = if p.cpu {
             "none"
         } else if f {
@@ -229,7 +232,7 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
         s.push_str(&format!(
             "<circle cx=\"{x:.1}\" cy=\"{y:.1}\" r=\"4\" fill=\"{fill}\" stroke=\"{stroke}\"><title>{}: {:.1} ns, {:.2e}</title></circle>",
             escape(&p.label),
-            p.ns,
+            p.cost,
             p.error
         ));
         // labels in a column on the right, each joined to its point
@@ -252,10 +255,10 @@ pub fn pareto_svg(title: &str, points: &[CostPoint]) -> String {
 mod tests {
     use super::*;
 
-    fn p(label: &str, ns: f64, error: f64, cpu: bool) -> CostPoint {
+    fn p(label: &str, cost: f64, error: f64, cpu: bool) -> CostPoint {
         CostPoint {
             label: label.into(),
-            ns,
+            cost,
             error,
             cpu,
         }
@@ -272,7 +275,7 @@ mod tests {
             p("monte carlo", 0.5, 1e-4, true),
         ];
         assert_eq!(pareto_front(&points), [true, false, true, false, true]);
-        let svg = pareto_svg("t", &points);
+        let svg = pareto_svg("t", "ns per evaluation", &points);
         assert_eq!(svg.matches("<circle").count(), 5);
         assert_eq!(svg.matches("font-weight=\"bold\"").count(), 3);
     }
