@@ -47,10 +47,9 @@ fn truth_luminance(r: &harness::scene::SceneRender) -> Vec<f64> {
     r.pixels
         .iter()
         .map(|p| {
-            p.as_ref().filter(|p| !p.background).map_or(0.0, |p| {
-                let t = p.truth.radiance;
-                0.2126 * t[0] + 0.7152 * t[1] + 0.0722 * t[2]
-            })
+            p.as_ref()
+                .filter(|p| !p.background)
+                .map_or(0.0, |p| images::luminance(p.truth.radiance))
         })
         .collect()
 }
@@ -112,29 +111,30 @@ fn per_effect(
     scene: &harness::scene::Scene,
 ) -> Result<serde_json::Value, Error> {
     let full = shade_ms(gpu, library, scene)?;
-    let mut effects = vec![];
+    let mut variants = vec![];
     for i in 0..scene.lights.len() {
         let mut without = scene.clone();
         let light = without.lights.remove(i);
         let kind = format!("{light:?}");
         let kind = kind.split([' ', '{']).next().unwrap_or("").to_lowercase();
-        let ms = shade_ms(gpu, library, &without)?;
-        effects.push(serde_json::json!({
-            "effect": format!("light {} ({kind})", i + 1),
-            "without_ms": ms,
-            "saves_ms": full - ms,
-        }));
+        variants.push((format!("light {} ({kind})", i + 1), without));
     }
     if scene.environment.is_some() {
         let mut without = scene.clone();
         without.environment = None;
-        let ms = shade_ms(gpu, library, &without)?;
-        effects.push(serde_json::json!({
-            "effect": "environment",
-            "without_ms": ms,
-            "saves_ms": full - ms,
-        }));
+        variants.push(("environment".to_string(), without));
     }
+    let effects = variants
+        .iter()
+        .map(|(effect, without)| {
+            let ms = shade_ms(gpu, library, without)?;
+            Ok(serde_json::json!({
+                "effect": effect,
+                "without_ms": ms,
+                "saves_ms": full - ms,
+            }))
+        })
+        .collect::<Result<Vec<_>, Error>>()?;
     Ok(serde_json::json!({ "shade_ms": full, "effects": effects }))
 }
 

@@ -1,7 +1,7 @@
 //! `pbrcheck mutate`: how many wrong versions of a shader its checks catch.
 
 use crate::{load_program, open_gpu, GpuArgs, ShaderArgs, EXIT_FAIL};
-use harness::kernel::{find, registry, Kernel};
+use harness::kernel::{defined_by, find, Kernel};
 use harness::mutate::score::{score, Status};
 use harness::Error;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -38,10 +38,7 @@ pub fn run(a: MutateArgs) -> Result<u8, Error> {
     }
     let program = load_program(&a.shader)?;
     let kernels: Vec<Kernel> = if a.kernels.is_empty() {
-        registry()
-            .into_iter()
-            .filter(|k| program.function(k.name).is_some())
-            .collect()
+        defined_by(&program)
     } else {
         a.kernels
             .iter()
@@ -68,16 +65,10 @@ pub fn run(a: MutateArgs) -> Result<u8, Error> {
             .expect("a valid template")
             .progress_chars("=> "),
     );
-    let (mut killed, mut survived) = (0, 0);
-    let s = score(&program, &kernels, &gpu, &cases, &mut |done, total, o| {
-        bar.set_length(total as u64);
-        bar.set_position(done as u64);
-        match o.status {
-            Status::Killed { .. } => killed += 1,
-            Status::Survived { .. } => survived += 1,
-            Status::Stillborn { .. } => {}
-        }
-        bar.set_message(format!("{killed} killed, {survived} survived"));
+    let s = score(&program, &kernels, &gpu, &cases, &mut |s| {
+        bar.set_length(s.total as u64);
+        bar.set_position(s.outcomes.len() as u64);
+        bar.set_message(format!("{} killed, {} survived", s.killed, s.survivors));
     })?;
     bar.finish_and_clear();
     if a.json {

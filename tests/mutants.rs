@@ -328,10 +328,22 @@ fn an_energy_compensation_without_fresnels_bias_fails() {
 // ---- the checks measured by their mutants (harness::mutate), on the shipped library and a
 // user's shader
 
-fn mutation_cases() -> Vec<harness::cases::Phys> {
+/// The mutation score of what `kernel` reaches in `program`, on the catalog and 2·10⁴ random
+/// cases.
+fn mutation_score(
+    program: &harness::shader::Program,
+    kernel: &str,
+) -> harness::mutate::score::Score {
     let mut cases = catalog();
     cases.extend(sample(20_000, 3));
-    cases
+    harness::mutate::score::score(
+        program,
+        &[find(kernel).unwrap()],
+        common::gpu(),
+        &cases,
+        &mut |_| {},
+    )
+    .unwrap()
 }
 
 #[test]
@@ -340,14 +352,7 @@ fn every_mutant_of_the_shipped_d_ggx_is_killed() {
     // guard of D_GGX changed, and each change fails a verdict (with correctness always true, or
     // the reference's D_GGX evaluated in place of the shader's, most would survive)
     let program = harness::shader::Program::shipped();
-    let s = harness::mutate::score::score(
-        &program,
-        &[find("D_GGX").unwrap()],
-        common::gpu(),
-        &mutation_cases(),
-        &mut |_, _, _| {},
-    )
-    .unwrap();
+    let s = mutation_score(&program, "D_GGX");
     assert!(s.total >= 10, "{s:?}");
     assert_eq!(s.killed, s.total, "{:#?}", s.outcomes);
     assert_eq!(s.score, 1.0);
@@ -366,14 +371,7 @@ fn a_mutant_in_a_branch_no_case_reaches_survives_where_it_is() {
     let mut source = harness::shader::Source::new();
     source.push("user.wgsl", text);
     let program = harness::shader::Program::compile(source).unwrap();
-    let s = harness::mutate::score::score(
-        &program,
-        &[find("D_GGX").unwrap()],
-        common::gpu(),
-        &mutation_cases(),
-        &mut |_, _, _| {},
-    )
-    .unwrap();
+    let s = mutation_score(&program, "D_GGX");
     let survivors: Vec<_> = s
         .outcomes
         .iter()
@@ -420,14 +418,7 @@ fn a_mutant_that_leaves_cases_unjudged_is_said_to() {
     // survives; the survivor says so. (When an undefined mathematics fails correctness, this
     // mutant is killed and the test is to be turned round.)
     let program = harness::shader::Program::shipped();
-    let s = harness::mutate::score::score(
-        &program,
-        &[find("sphere_light_illuminance").unwrap()],
-        common::gpu(),
-        &mutation_cases(),
-        &mut |_, _, _| {},
-    )
-    .unwrap();
+    let s = mutation_score(&program, "sphere_light_illuminance");
     let horizon = s
         .outcomes
         .iter()

@@ -110,10 +110,7 @@ impl<'p> Check<'p> {
     /// library), on the main job's 10⁷ random cases each with the hard-case catalog, the bakes
     /// where the program has them, and no studies.
     pub fn new(program: &'p Program) -> Result<Self, Error> {
-        let kernels: Vec<Kernel> = registry()
-            .into_iter()
-            .filter(|k| program.function(k.name).is_some())
-            .collect();
+        let kernels = crate::kernel::defined_by(program);
         if kernels.is_empty() {
             let names: Vec<String> = registry().iter().map(|k| k.signature()).collect();
             return Err(Error::input(format!(

@@ -216,6 +216,11 @@ pub fn to_srgb8(image: &Image, exposure: f32) -> Vec<u8> {
         .collect()
 }
 
+/// Rec. 709 (sRGB) luminance of linear RGB: ITU-R BT.709's Y weights.
+pub fn luminance(c: [f64; 3]) -> f64 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
 /// A linear value in [0, 1] (clamped; NaN as 0) as an 8-bit sRGB code (IEC 61966-2-1's
 /// transfer function, rounded to nearest).
 pub fn srgb8(linear: f32) -> u8 {

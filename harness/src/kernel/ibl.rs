@@ -28,6 +28,13 @@ fn mirror(s: &Surface) -> [f32; 3] {
     [0, 1, 2].map(|i| (2.0 * NoV * s.n()[i] as f64 - s.v()[i] as f64) as f32)
 }
 
+/// An albedo split as the DFG table splits it, (DFG1, DFG2) = ((1 − Fc) E, Fc E) with Fc = (1 −
+/// ⟨n·v⟩)⁵ at the case's view: any such split of an albedo in [0, 1] is a table entry.
+fn dfg_split(s: &Surface, albedo: f32) -> [f32; 2] {
+    let Fc = (1.0 - s.NoV().max(0.0)).powi(5);
+    [(1.0 - Fc) * albedo, Fc * albedo]
+}
+
 pub(super) const VIEW_ABOVE: Domain = Domain {
     contains: |s, _| s.NoV() > 0.0,
     describe: "⟨n·v⟩ > 0",
@@ -213,14 +220,12 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             files: IBL,
             params: &[("ld", V), ("dfg1", F), ("dfg2", F), ("f0", V), ("f90", F)],
             result: V,
-            // LD = the base colour (a radiance in [0, 1]); (DFG1, DFG2) = ((1 − Fc) E, Fc E) with
-            // Fc = (1 − ⟨n·v⟩)⁵ and E = ⟨n·l⟩ standing for the albedo: any split of an albedo in
-            // [0, 1] is a table entry.
+            // LD = the base colour (a radiance in [0, 1]); the table's entry a split of
+            // E = ⟨n·l⟩ standing for the albedo.
             args: |s, _| {
-                let Fc = (1.0 - s.NoV().max(0.0)).powi(5);
                 cat(&[
                     &s.base_color(),
-                    &[(1.0 - Fc) * s.NoL().max(0.0), Fc * s.NoL().max(0.0)],
+                    &dfg_split(s, s.NoL().max(0.0)),
                     &s.f0(),
                     &[s.f90()],
                 ])
@@ -288,14 +293,10 @@ pub fn ibl_kernels() -> Vec<Kernel> {
             files: IBL,
             params: &[("f0", V), ("dfg1", F), ("dfg2", F)],
             result: V,
-            // (DFG1, DFG2) = ((1 − Fc) E, Fc E) as for ibl_specular, with the albedo E in
-            // [1/4, 1]: the single-scattering GGX lobe's albedo is at least about 0.3 for every
-            // r ≤ 1 and view (its smallest, at r = 1 and grazing view; Kulla & Conty 2017, fig. 3).
-            args: |s, _| {
-                let Fc = (1.0 - s.NoV().max(0.0)).powi(5);
-                let E = 0.25 + 0.75 * s.NoL().max(0.0);
-                cat(&[&s.f0(), &[(1.0 - Fc) * E, Fc * E]])
-            },
+            // The table's entry a split of an albedo E in [1/4, 1]: the single-scattering GGX
+            // lobe's albedo is at least about 0.3 for every r ≤ 1 and view (its smallest, at
+            // r = 1 and grazing view; Kulla & Conty 2017, fig. 3).
+            args: |s, _| cat(&[&s.f0(), &dfg_split(s, 0.25 + 0.75 * s.NoL().max(0.0))]),
             twin: twin!(|a| energy_compensation(v3(a, 0), a[3], a[4])),
             ..Kernel::DEFAULTS
         },

@@ -44,6 +44,14 @@ pub fn find(name: &str) -> Option<Kernel> {
     registry().into_iter().find(|k| k.name == name)
 }
 
+/// The kernels of the registry that `program` defines (all of them for the shipped library).
+pub fn defined_by(program: &crate::shader::Program) -> Vec<Kernel> {
+    registry()
+        .into_iter()
+        .filter(|k| program.function(k.name).is_some())
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -74,22 +74,47 @@ fn killed_by(s: &KernelStats) -> Option<(&'static str, u64)> {
     None
 }
 
-/// On how many of `cases` the GPU's result of `kernel` differs between `program` and
+/// A kernel's arguments on the cases and the unmutated program's GPU results for them.
+struct Unmutated {
+    args: Vec<f32>,
+    n: usize,
+    results: Vec<f32>,
+}
+
+impl Unmutated {
+    fn new(kernel: Kernel, program: &Program, gpu: &Gpu, cases: &[Phys]) -> Result<Self, Error> {
+        let a = arguments(&kernel, cases);
+        let n = a.kept.len();
+        let results = if n == 0 {
+            vec![]
+        } else {
+            prepare(kernel, program, gpu)?.run_gpu(gpu, &a.args, n)
+        };
+        Ok(Unmutated {
+            args: a.args,
+            n,
+            results,
+        })
+    }
+}
+
+/// On how many cases the GPU's result of `kernel` differs between the unmutated program and
 /// `mutated` (any bit of any component), and the largest relative difference there.
 fn gpu_changes(
     kernel: Kernel,
-    program: &Program,
+    unmutated: &Unmutated,
     mutated: &Program,
     gpu: &Gpu,
-    cases: &[Phys],
 ) -> Result<(usize, f64), Error> {
-    let a = arguments(&kernel, cases);
-    let n = a.kept.len();
-    if n == 0 {
+    let Unmutated {
+        args,
+        n,
+        results: before,
+    } = unmutated;
+    if *n == 0 {
         return Ok((0, 0.0));
     }
-    let before = prepare(kernel, program, gpu)?.run_gpu(gpu, &a.args, n);
-    let after = prepare(kernel, mutated, gpu)?.run_gpu(gpu, &a.args, n);
+    let after = prepare(kernel, mutated, gpu)?.run_gpu(gpu, args, *n);
     let stride = before.len() / n;
     let (mut changed, mut largest) = (0, 0f64);
     for (b, m) in before.chunks(stride).zip(after.chunks(stride)) {
@@ -126,13 +151,13 @@ fn why(changed: usize, largest: f64, more_unjudged: u64) -> String {
 }
 
 /// Mutate the functions each of `kernels` reaches in `program` and check every mutant on
-/// `cases`; `progress(done, total)` after each mutant.
+/// `cases`; `progress` with the score so far after each mutant.
 pub fn score(
     program: &Program,
     kernels: &[Kernel],
     gpu: &Gpu,
     cases: &[Phys],
-    progress: &mut dyn FnMut(usize, usize, &Outcome),
+    progress: &mut dyn FnMut(&Score),
 ) -> Result<Score, Error> {
     let mut out = Score {
         cases_per_kernel: cases.len(),
@@ -141,6 +166,8 @@ pub fn score(
     // each mutant once, with the kernels that reach it
     let mut unique: Vec<(Mutant, Vec<usize>)> = vec![];
     let mut unjudged = vec![0; kernels.len()];
+    // a survivor's kernel's unmutated GPU results, computed once, when the first survives
+    let mut unmutated: Vec<Option<Unmutated>> = kernels.iter().map(|_| None).collect();
     for (k, kernel) in kernels.iter().enumerate() {
         let stats = check_cases(*kernel, program, gpu, cases)?;
         if !stats.pass() {
@@ -159,7 +186,7 @@ pub fn score(
         }
     }
     out.total = unique.len();
-    for (i, (mutant, reaching)) in unique.into_iter().enumerate() {
+    for (mutant, reaching) in unique {
         let status = match Program::compile(mutant.apply(&program.source)) {
             Err(e) => Status::Stillborn {
                 error: e.to_string().lines().next().unwrap_or("").to_string(),
@@ -193,8 +220,12 @@ pub fn score(
                 match status {
                     Some(s) => s,
                     None => {
-                        let (changed, largest) =
-                            gpu_changes(kernels[reaching[0]], program, &mutated, gpu, cases)?;
+                        let k = reaching[0];
+                        if unmutated[k].is_none() {
+                            unmutated[k] = Some(Unmutated::new(kernels[k], program, gpu, cases)?);
+                        }
+                        let before = unmutated[k].as_ref().expect("just computed");
+                        let (changed, largest) = gpu_changes(kernels[k], before, &mutated, gpu)?;
                         Status::Survived {
                             kernels: reaching.iter().map(|&k| kernels[k].name.into()).collect(),
                             cases: cases.len() as u64,
@@ -212,7 +243,7 @@ pub fn score(
             Status::Stillborn { .. } => out.stillborn += 1,
         }
         out.outcomes.push(Outcome { mutant, status });
-        progress(i + 1, out.total, out.outcomes.last().unwrap());
+        progress(&out);
     }
     let scored = out.killed + out.survivors;
     out.score = if scored == 0 {

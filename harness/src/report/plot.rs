@@ -120,7 +120,7 @@ pub struct CostPoint {
 /// Which points are on the Pareto front of error against cost: no other point is at most as
 /// costly and at most as wrong, and better in one of the two. Points of the CPU and the GPU are
 /// compared only among themselves.
-pub fn pareto_front(points: &[CostPoint]) -> Vec<bool> {
+pub fn pareto_front(points: &[&CostPoint]) -> Vec<bool> {
     points
         .iter()
         .map(|p| {
@@ -189,19 +189,11 @@ pub fn pareto_svg(title: &str, cost_label: &str, points: &[CostPoint]) -> String
         top + ph / 2.0,
         top + ph / 2.0
     ));
-    let owned: Vec<CostPoint> = points
-        .iter()
-        .map(|p| CostPoint {
-            label: p.label.clone(),
-            cost: p.cost,
-            error: p.error,
-            cpu: p.cpu,
-        })
-        .collect();
-    let front = pareto_front(&owned);
+    let front = pareto_front(&points);
     for cpu in [false, true] {
-        let mut on: Vec<&CostPoint> = owned
+        let mut on: Vec<&CostPoint> = points
             .iter()
+            .copied()
             .zip(&front)
             .filter(|(p, &f)| f && p.cpu == cpu)
             .map(|(p, _)| p)
@@ -219,7 +211,7 @@ pub fn pareto_svg(title: &str, cost_label: &str, points: &[CostPoint]) -> String
             ));
         }
     }
-    for (k, (p, &f)) in owned.iter().zip(&front).enumerate() {
+    for (k, (p, &f)) in points.iter().zip(&front).enumerate() {
         let (x, y) = (px(p.cost), py(p.error));
         let fill = if p.cpu {
             "none"
@@ -236,7 +228,7 @@ pub fn pareto_svg(title: &str, cost_label: &str, points: &[CostPoint]) -> String
             p.error
         ));
         // labels in a column on the right, each joined to its point
-        let ly = top + 10.0 + k as f64 * (ph / owned.len().max(1) as f64);
+        let ly = top + 10.0 + k as f64 * (ph / points.len().max(1) as f64);
         s.push_str(&format!(
             "<line x1=\"{x:.1}\" y1=\"{y:.1}\" x2=\"{}\" y2=\"{}\" stroke=\"#ddd\"/><text x=\"{}\" y=\"{}\"{}>{}</text>",
             left + pw + 8.0,
@@ -274,7 +266,8 @@ mod tests {
             // the CPU's point is better than every GPU point but is its own front
             p("monte carlo", 0.5, 1e-4, true),
         ];
-        assert_eq!(pareto_front(&points), [true, false, true, false, true]);
+        let refs: Vec<&CostPoint> = points.iter().collect();
+        assert_eq!(pareto_front(&refs), [true, false, true, false, true]);
         let svg = pareto_svg("t", "ns per evaluation", &points);
         assert_eq!(svg.matches("<circle").count(), 5);
         assert_eq!(svg.matches("font-weight=\"bold\"").count(), 3);

@@ -8,7 +8,7 @@
 //! median there, in whole stops (at least two exposures). The tone mapper is the paper's default,
 //! Narkowicz's fit of the ACES curve ("ACES Filmic Tone Mapping Curve", 2016) applied to 0.6 x.
 
-use images::{srgb8, Image};
+use images::{luminance, srgb8, Image};
 
 /// The tone-mapped value at which the exposure range's ends put the reference's brightest and
 /// median luminance (the paper's t_max = t_min = 0.85).
@@ -49,11 +49,6 @@ pub fn inverse_tone_map(t: f64) -> f64 {
     (-qb + (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa)
 }
 
-/// Rec. 709 luminance.
-fn luminance(c: [f32; 3]) -> f64 {
-    0.2126 * c[0] as f64 + 0.7152 * c[1] as f64 + 0.0722 * c[2] as f64
-}
-
 /// The exposures compared, in stops: the paper's start and stop from the reference and their
 /// count, ⌈stop − start⌉ and at least 2. The median is over the pixels with light: on a black
 /// background the whole image's median is 0, which would put the stop at infinity. `None` for
@@ -62,7 +57,7 @@ pub fn exposure_range(reference: &Image) -> Option<(f64, f64, usize)> {
     let mut y: Vec<f64> = reference
         .rgb
         .iter()
-        .map(|&c| luminance(c))
+        .map(|&c| luminance(c.map(f64::from)))
         .filter(|y| *y > 0.0 && y.is_finite())
         .collect();
     if y.is_empty() {

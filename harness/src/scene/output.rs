@@ -8,7 +8,7 @@ use super::viewer::{pixels_js, VIEWER_JS};
 use super::Scene;
 use crate::kernel::HALF_FLOAT_BUDGET;
 use crate::report::{escape, write_folder_with};
-use images::{to_srgb8, write_exr, write_png, Image};
+use images::{luminance, to_srgb8, write_exr, write_png, Image};
 use std::path::Path;
 
 /// The linear factor that maps the scene's EV100 to the previews' [0, 1]: 1/(1.2 · 2^EV100), the
@@ -71,11 +71,6 @@ pub fn truth_summary(r: &SceneRender) -> TruthSummary {
         t.mean_relative_error = sum / t.significant as f64;
     }
     t
-}
-
-/// Rec. 709 luminance of linear RGB.
-fn luminance(c: [f64; 3]) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
 }
 
 /// One material's pixels against the truth: the mean luminance of each, the truth's standard
@@ -160,10 +155,6 @@ struct Images {
 
 fn images(r: &SceneRender) -> Images {
     let n = r.width * r.height;
-    let mut gpu = vec![[0f32; 3]; n];
-    let mut reference = vec![[0f32; 3]; n];
-    let mut truth = vec![[0f32; 3]; n];
-    let mut truth_std_error = vec![[0f32; 3]; n];
     let mut distance = vec![0u8; n * 3];
     let mut verdicts = vec![0u8; n * 3];
     let mut truth_error = vec![0u8; n * 3];
@@ -172,10 +163,6 @@ fn images(r: &SceneRender) -> Images {
             verdicts[3 * i..3 * i + 3].copy_from_slice(&BACKGROUND);
             continue;
         };
-        gpu[i] = p.gpu;
-        reference[i] = p.reference.map(|x| x as f32);
-        truth[i] = p.truth.radiance.map(|x| x as f32);
-        truth_std_error[i] = p.truth.std_error.map(|x| x as f32);
         let (e, significant) = relative_error(p.gpu, &p.truth, truth_floor(p.white));
         let c = if p.background {
             BACKGROUND
@@ -206,16 +193,11 @@ fn images(r: &SceneRender) -> Images {
         };
         verdicts[3 * i..3 * i + 3].copy_from_slice(&colour);
     }
-    let image = |rgb| Image {
-        width: r.width,
-        height: r.height,
-        rgb,
-    };
     Images {
-        gpu: image(gpu),
-        reference: image(reference),
-        truth: image(truth),
-        truth_std_error: image(truth_std_error),
+        gpu: r.image(|p| p.gpu),
+        reference: r.image(|p| p.reference.map(|x| x as f32)),
+        truth: r.image(|p| p.truth.radiance.map(|x| x as f32)),
+        truth_std_error: r.image(|p| p.truth.std_error.map(|x| x as f32)),
         distance,
         verdicts,
         truth_error,
@@ -395,18 +377,15 @@ fn page(scene: &Scene, r: &SceneRender, c: &PixelCounts, command: &str) -> Strin
         "<h2>Per material</h2><p>Mean luminance over each material's pixels (the truth ± three \
          standard errors of its mean){}.</p><table><tr><th>material</th><th>pixels</th>\
          <th>GPU</th><th>truth</th><th>(GPU − truth) / truth</th>{}</tr>{materials}</table>",
-        if furnace.is_some() {
-            if furnace.is_some_and(|e| e.energy_compensation) {
-                "; in the white furnace an energy-conserving BRDF would reflect the environment's \
-                 radiance, so 1 − truth / radiance is the energy the model loses with its \
-                 specular lobe compensated for multiple scattering"
+        furnace.map_or(String::new(), |e| format!(
+            "; in the white furnace an energy-conserving BRDF would reflect the environment's \
+             radiance, so 1 − truth / radiance is the energy the {} loses",
+            if e.energy_compensation {
+                "model with its specular lobe compensated for multiple scattering"
             } else {
-                "; in the white furnace an energy-conserving BRDF would reflect the environment's \
-                 radiance, so 1 − truth / radiance is the energy the single-scattering model loses"
+                "single-scattering model"
             }
-        } else {
-            ""
-        },
+        )),
         if furnace.is_some() {
             "<th>energy lost</th>"
         } else {

@@ -120,6 +120,10 @@ pub struct PixelCounts {
 }
 
 impl SceneRender {
+    /// An image of one value per pixel: `f` of each pixel, 0 where nothing is seen.
+    pub fn image(&self, f: impl Fn(&Pixel) -> [f32; 3]) -> images::Image {
+        pixel_image(self.width, self.height, &self.pixels, f)
+    }
     pub fn counts(&self) -> PixelCounts {
         let mut c = PixelCounts::default();
         for p in self.pixels.iter().flatten() {
@@ -575,22 +579,33 @@ pub fn render(
     })
 }
 
-/// HDR-FLIP of the GPU's radiance against the truth's (where nothing is seen, 0 in both).
+/// An image of one value per pixel (`f` of the pixel; 0 where nothing is seen), top row first.
+fn pixel_image(
+    width: usize,
+    height: usize,
+    pixels: &[Option<Pixel>],
+    f: impl Fn(&Pixel) -> [f32; 3],
+) -> images::Image {
+    images::Image {
+        width,
+        height,
+        rgb: pixels
+            .iter()
+            .map(|p| p.as_ref().map_or([0.0; 3], &f))
+            .collect(),
+    }
+}
+
+/// HDR-FLIP of the GPU's radiance against the truth's.
 fn flip_against_truth(
     width: usize,
     height: usize,
     pixels: &[Option<Pixel>],
 ) -> Option<(Vec<f32>, FlipSummary)> {
-    let image = |f: &dyn Fn(&Pixel) -> [f32; 3]| images::Image {
-        width,
-        height,
-        rgb: pixels
-            .iter()
-            .map(|p| p.as_ref().map_or([0.0; 3], f))
-            .collect(),
-    };
-    let truth = image(&|p| p.truth.radiance.map(|x| x as f32));
-    hdr_flip(&truth, &image(&|p| p.gpu))
+    let truth = pixel_image(width, height, pixels, |p| {
+        p.truth.radiance.map(|x| x as f32)
+    });
+    hdr_flip(&truth, &pixel_image(width, height, pixels, |p| p.gpu))
 }
 
 /// The pixels that see no object, shaded by `shade_background` on the GPU and judged on the

@@ -20,6 +20,7 @@ use cpu_ref::ibl::{
 use cpu_ref::ibl_bake::{dfg_integrals, prefiltered_radiance};
 use cpu_ref::truth::environment::{diffuse_radiance, specular_radiance, EnvironmentSampler};
 use cpu_ref::truth::sampling::Rng;
+use images::luminance;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::time::Instant;
@@ -161,10 +162,6 @@ pub fn cases(s: &IblSettings, seed: u64) -> Vec<Case> {
         }
     }
     out
-}
-
-fn luminance(c: [f64; 3]) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
 }
 
 /// One row of the split sum's table.

@@ -50,6 +50,7 @@ use crate::Error;
 use cpu_ref::ibl_bake::prefiltered_radiance;
 use cpu_ref::truth::sampling::{sample_sphere, Rng};
 use images::ktx2::{read_ktx2, Ktx2Texture};
+use images::luminance;
 use rayon::prelude::*;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -338,10 +339,6 @@ pub struct Comparison {
     /// panorama) and pbrcheck's: the part of the peer's error that is its input, not its bake.
     pub input_difference: f64,
     pub rows: Vec<PeerRow>,
-}
-
-fn luminance(c: [f64; 3]) -> f64 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
 }
 
 /// The probes: per level m ≥ 1, the texels under [`PROBES_PER_LEVEL`] directions uniform on the
