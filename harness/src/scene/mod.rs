@@ -3,6 +3,7 @@
 
 pub mod area;
 pub mod compose;
+pub mod environment;
 pub mod file;
 pub mod flip;
 pub mod gltf;
