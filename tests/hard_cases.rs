@@ -143,6 +143,52 @@ fn plain_d_ggx_loses_precision_where_lagrange_does_not() {
     );
 }
 
+/// Cases where l and v are nearly opposite, both at grazing (φ = π), so that ⟨l·h⟩ = sin(δ/2)
+/// for θv + θl = π − δ: ⟨l·h⟩ log-spaced over [lo, hi], `n` of them.
+fn opposite_grazing(lo: f64, hi: f64, n: usize) -> Vec<Phys> {
+    (0..n)
+        .map(|i| {
+            let loh = lo * (hi / lo).powf(i as f64 / (n - 1) as f64);
+            let half = FRAC_PI_2 - loh.asin();
+            Phys {
+                theta_v: half,
+                theta_l: half,
+                phi: PI,
+                ..Phys::default()
+            }
+        })
+        .collect()
+}
+
+/// The coat's attenuation 1 − c F cancels where a full coat (the default case's f90 = 1)
+/// reflects nearly everything; its documented domain stops where the envelope's width, derived
+/// in kernel/clear_coat.rs, outgrows the budget. Swept densely across that edge (1 − F from
+/// about 2⁻¹¹ to 2⁻⁶): every case inside is stable, and some outside are not.
+#[test]
+fn the_coat_attenuation_is_stable_exactly_where_its_domain_says() {
+    let (gpu, program) = (common::gpu(), common::shipped());
+    let cases = opposite_grazing(1e-4, 3e-3, 4000);
+    let k = find("clear_coat_attenuation").unwrap();
+    let s = check_cases(k, program, gpu, &cases).unwrap();
+    assert!(
+        s.in_domain > 1000 && s.in_domain < s.cases,
+        "the sweep straddles the domain's edge: {} of {} inside",
+        s.in_domain,
+        s.cases
+    );
+    assert_eq!(
+        s.stability,
+        s.in_domain,
+        "unstable inside the domain, at args {:?}",
+        s.worst.as_ref().map(|w| &w.args)
+    );
+    let all = check_cases(everywhere(k), program, gpu, &cases).unwrap();
+    assert!(
+        all.stability < all.in_domain,
+        "outside the domain the difference should cancel"
+    );
+}
+
 #[test]
 fn the_roughness_floor_is_what_keeps_brdf_standard_stable() {
     let gpu = common::gpu();

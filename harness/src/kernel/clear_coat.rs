@@ -14,16 +14,20 @@ const ABOVE_FLOOR: Domain = Domain {
         "r ≥ MIN_PERCEPTUAL_ROUGHNESS (0.045), the coat's roughness clamped as brdf_standard's",
 };
 
-/// Where the coat's attenuation 1 − c F is held to the budget. c F carries about 8u absolute (the
-/// fifth power's four products, the sum, the weight: a few u of a value at most 1), twice that
-/// in the envelope's width, 2⁻²⁰; within 2⁻¹¹ of the result where 1 − c F ≥ 2⁻⁹. Where the coat
-/// reflects nearly everything (c = 1 at grazing ⟨l·h⟩) the difference cancels.
+/// Where the coat's attenuation 1 − c F is held to the budget. Each rounding in c F widens its
+/// envelope by at most one f32 step of a value below 1, 2⁻²⁴ absolute: 1 − ⟨l·h⟩, pow5's
+/// products with the slack of their reassociation (two ULPs each end), the product by 0.96 and
+/// the sum with 0.04, each carrying its inputs' widths through factors ≤ 1: fewer than 32 steps
+/// in all, 2⁻¹⁹ (the widest over the main job's 10⁷ cases is 17 steps, 1.01e-6), and the
+/// subtraction from 1 is exact where c F ≥ ½ (Sterbenz). So 1 − c F is within 2⁻¹¹ of itself
+/// where it is ≥ 2⁻⁸. Where the coat reflects nearly everything (c = 1 at grazing ⟨l·h⟩) the
+/// difference cancels.
 const ATTENUATION_STABLE: Domain = Domain {
     contains: |s, _| {
         let m = 1.0 - s.LoH() as f64;
-        1.0 - s.f90() as f64 * (0.04 + 0.96 * m.powi(5)) >= 1.0 / 512.0
+        1.0 - s.f90() as f64 * (0.04 + 0.96 * m.powi(5)) >= 1.0 / 256.0
     },
-    describe: "1 − clear_coat F_coat(⟨l·h⟩) ≥ 2⁻⁹: where the coat reflects nearly all the light, the difference cancels",
+    describe: "1 − clear_coat F_coat(⟨l·h⟩) ≥ 2⁻⁸: where the coat reflects nearly all the light, the difference cancels",
 };
 
 /// The kernels of clear_coat.wgsl.
