@@ -656,6 +656,10 @@ mod tests {
                 mul(&e, &e),
                 mix(&e, &e, &e),
                 dot3(&i, &i, &i, &i, &i, &i),
+                div(&e, &e),
+                sqrt(&e),
+                inverse_sqrt(&e),
+                Envelope::reassociated_product(&[&e, &e, &e], &[false, true, false]),
             );
         });
         assert_eq!(crate::avx2::mxcsr(), before);

@@ -2,6 +2,7 @@
 //! reference's value and interval, a chunk of cases at a time on every core.
 
 use super::chunks::{write_into, CPU_CHUNK};
+use super::distinct::{distinct_rows, spread};
 use crate::kernel::Kernel;
 use crate::shader::{Program, Reflected, Ty};
 use crate::{Error, Location};
@@ -246,7 +247,36 @@ pub fn for_each_cpu_chunk<O: Send, T: Send>(
 
 /// The CPU results of `m` cases (a chunk): the WGSL's envelope and interval from the
 /// interpreter, the reference's value and interval. Exactly m rows of each, or an error.
+///
+/// Every result is a function of its case's argument bits alone (the lanes of an interpretation
+/// are independent, and the resources are the batch's), so a chunk whose cases repeat a few
+/// argument rows is computed once per distinct row and copied out: a kernel with a finite input
+/// space (sh9_projection has 54) costs its distinct rows, not its cases.
 fn cpu_chunk(
+    program: &Program,
+    reflected: &Reflected,
+    kernel: &Kernel,
+    a: &[f32],
+    m: usize,
+    resources: Option<&Resources>,
+) -> Result<CpuResults, Error> {
+    let stride = reflected.in_stride();
+    let Some((distinct, of_row)) = distinct_rows(a, stride, m) else {
+        return cpu_rows(program, reflected, kernel, a, m, resources);
+    };
+    let d = distinct.len() / stride.max(1);
+    let once = cpu_rows(program, reflected, kernel, &distinct, d, resources)?;
+    let w = reflected.out_stride();
+    Ok(CpuResults {
+        envelope: spread(&once.envelope, &of_row, w),
+        math: spread(&once.math, &of_row, w),
+        reference: spread(&once.reference, &of_row, w),
+        reference_value: spread(&once.reference_value, &of_row, w),
+    })
+}
+
+/// `cpu_chunk` on every row.
+fn cpu_rows(
     program: &Program,
     reflected: &Reflected,
     kernel: &Kernel,

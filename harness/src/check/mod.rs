@@ -5,6 +5,7 @@ pub mod arguments;
 pub mod batch;
 pub mod chunks;
 pub mod cpu_side;
+mod distinct;
 pub mod prepare;
 pub mod stats;
 pub mod verdict;
