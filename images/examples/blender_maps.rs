@@ -1,4 +1,4 @@
-//! Reads the eight Blender studio-light maps (Debian's blender-data) with our reader and
+//! Reads the eight Blender studio-light maps (Debian's blender-data) with `images::read` and
 //! prints per-channel min / max / mean and the decode time, beside OpenEXR's statistics
 //! (tools/openexr_stats.json, written by tools/make_fixtures.py). For reports, not a test.
 //!

@@ -87,7 +87,8 @@ fn small_float(bits: u32, mantissa: u32) -> f32 {
 fn texel(vk_format: u32, b: &[u8]) -> [f32; 3] {
     let f32_at =
         |k: usize| f32::from_le_bytes([b[4 * k], b[4 * k + 1], b[4 * k + 2], b[4 * k + 3]]);
-    let f16_at = |k: usize| crate::half::to_f32(u16::from_le_bytes([b[2 * k], b[2 * k + 1]]));
+    let f16_at =
+        |k: usize| half::f16::from_bits(u16::from_le_bytes([b[2 * k], b[2 * k + 1]])).to_f32();
     match vk_format {
         VK_FORMAT_R8G8B8A8_UNORM => [0, 1, 2].map(|k| b[k] as f32 / 255.0),
         VK_FORMAT_R16G16B16_SFLOAT | VK_FORMAT_R16G16B16A16_SFLOAT => [0, 1, 2].map(f16_at),
@@ -326,7 +327,7 @@ pub fn encode_ktx2(texture: &Ktx2Texture, vk_format: u32) -> Vec<u8> {
             for t in f {
                 for c in [t[0], t[1], t[2], 1.0] {
                     if half {
-                        level.extend_from_slice(&crate::half::from_f32(c).to_le_bytes());
+                        level.extend_from_slice(&half::f16::from_f32(c).to_bits().to_le_bytes());
                     } else {
                         level.extend_from_slice(&c.to_le_bytes());
                     }

@@ -1,17 +1,15 @@
-//! Image input and output for HDR environment maps: OpenEXR (scanline; NONE, RLE, ZIPS, ZIP,
-//! PIZ, DWAA, DWAB), Radiance RGBE, PFM, and an 8-bit PNG writer for previews.
+//! Image input and output for HDR environment maps: OpenEXR through the `exr` crate, Radiance
+//! RGBE and PFM by hand (the `image` crate reads Radiance but not PFM, and would bring its
+//! decoding framework for one 240-line reader), and an 8-bit PNG writer through the `png` crate,
+//! for previews.
 //!
 //! Readers take the whole file into memory and never panic: every malformed input becomes an
 //! [`ImageError`] naming the file and the problem.
 
-mod dwa;
-mod exr;
-mod half;
 mod hdr;
-mod huffman;
 pub mod ktx2;
+mod openexr;
 mod pfm;
-mod piz;
 mod png;
 
 use std::fmt;
@@ -19,8 +17,8 @@ use std::fs;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-pub use exr::write_exr;
 pub use hdr::write_hdr;
+pub use openexr::write_exr;
 pub use pfm::write_pfm;
 pub use png::write_png;
 
@@ -135,8 +133,8 @@ fn decode(bytes: &[u8]) -> Result<Image, Fault> {
     if bytes.is_empty() {
         return Err(Fault::Invalid("empty file (0 bytes)".into()));
     }
-    if bytes.starts_with(&exr::MAGIC) {
-        exr::decode(bytes)
+    if bytes.starts_with(&openexr::MAGIC) {
+        openexr::decode(bytes)
     } else if bytes.starts_with(b"#?RADIANCE") || bytes.starts_with(b"#?RGBE") {
         hdr::decode(bytes)
     } else if bytes.starts_with(b"PF") || bytes.starts_with(b"Pf") {

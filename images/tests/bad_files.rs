@@ -62,15 +62,9 @@ fn exr_header_cut_in_the_middle() {
 #[test]
 fn exr_cut_inside_a_chunk() {
     let bytes = fixture_bytes("courtyard_zip.exr");
-    let cut = bytes.len() - 1000;
-    let message = error_of("cut_chunk.exr", &bytes[..cut]);
-    // 40 lines in 16-line ZIP chunks: 3 chunks, the last one cut.
+    let message = error_of("cut_chunk.exr", &bytes[..bytes.len() - 1000]);
     assert!(
-        message.contains(": truncated: chunk 3 of 3 ends at byte"),
-        "{message}"
-    );
-    assert!(
-        message.contains(&format!("file has {cut} bytes")),
+        message.contains(": truncated: the file ends before the data its header announces"),
         "{message}"
     );
 }
@@ -86,7 +80,7 @@ fn exr_offset_into_the_header() {
     bytes[table + 8..table + 16].copy_from_slice(&8u64.to_le_bytes());
     let message = error_of("bad_offset.exr", &bytes);
     assert!(
-        message.contains("chunk 2 of 3 has offset 8, inside the header"),
+        message.contains("not a valid OpenEXR file (exr: offset table)"),
         "{message}"
     );
 }
@@ -104,7 +98,25 @@ fn exr_absurd_data_window() {
     // xMax, yMax = 2^30: 2^60 texels.
     bytes[at + 8..at + 16].copy_from_slice(&[0, 0, 0, 64, 0, 0, 0, 64]);
     let message = error_of("absurd.exr", &bytes);
-    assert!(message.contains("absurd image size"), "{message}");
+    assert!(message.contains("data window"), "{message}");
+}
+
+/// A DWA chunk whose count of DC values is 2⁴⁰ (a corrupt byte): the crate would allocate
+/// what that count asks for before reading the stream; pbrcheck refuses the chunk first.
+#[test]
+fn a_dwa_chunk_asking_for_terabytes_is_refused() {
+    let mut bytes = fixture_bytes("sunset_dwab.exr");
+    // the first chunk's data follows the one-entry offset table and its 8-byte (y, size)
+    let table = (0..bytes.len() - 8)
+        .find(|&at| u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap()) == at as u64 + 8)
+        .expect("offset table");
+    let counts = table + 8 + 8;
+    bytes[counts + 9 * 8..counts + 10 * 8].copy_from_slice(&(1u64 << 40).to_le_bytes());
+    let message = error_of("dc_bomb.exr", &bytes);
+    assert!(
+        message.contains("its DC values would unpack to 1099511627776 bytes"),
+        "{message}"
+    );
 }
 
 #[test]

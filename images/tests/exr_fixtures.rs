@@ -60,6 +60,13 @@ fn compare(ours: &Image, reference: &Image) -> (usize, i32) {
     (differing, worst)
 }
 
+/// The `exr` crate's DWA decode against OpenEXR's (its AVX path made the references). The two
+/// may differ where the inverse DCT's float sums, in another order, round the other way: one
+/// last bit of an f32 before the nonlinear-to-linear half table is at most 2 half steps after it.
+/// OpenEXR's own SSE2 path differs from its AVX path just so on these fixtures (1 texel in 2880,
+/// by 2 half steps, measured with pbrcheck's earlier hand-written decoder, which could follow
+/// either order). A wrong colour transform, table or quantization would move most texels; a
+/// rounding order only those next to a boundary: at most 2 half steps, on under 1 % of them.
 fn assert_dwa_matches(name: &str) {
     let ours = load(&format!("{name}.exr"));
     let reference = load(&format!("{name}_ref.exr"));
@@ -68,14 +75,9 @@ fn assert_dwa_matches(name: &str) {
         "{name}: {differing} of {} texels differ, worst by {worst} half steps",
         ours.rgb.len()
     );
-    // Bit for bit: the IDCT, colour transform and half rounding follow the order of
-    // operations and constants of OpenEXR's AVX path (which made these references), so
-    // nothing may differ. (With the SSE2 path's order instead, 1 texel in 2880 differed by
-    // 2 half steps in the courtyard fixtures: float sums rounded the other way.)
-    assert_eq!(
-        (differing, worst),
-        (0, 0),
-        "{name}: our DWA decode differs from OpenEXR's"
+    assert!(
+        worst <= 2 && 100 * differing < ours.rgb.len(),
+        "{name}: {differing} texels differ from OpenEXR's decode, by up to {worst} half steps"
     );
 }
 

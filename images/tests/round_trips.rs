@@ -84,6 +84,8 @@ fn writers_leave_no_temporary_files() {
     assert_eq!(names, ["a.exr", "a.hdr", "a.pfm"]);
 }
 
+/// The PNG holds the rows: its IHDR says 5 x 3, 8-bit RGB, and its IDAT data, inflated and
+/// unfiltered by the PNG specification's five filters (ISO/IEC 15948 §9), are the bytes given.
 #[test]
 fn png_has_valid_chunks_and_the_rows() {
     let (width, height) = (5, 3);
@@ -110,11 +112,43 @@ fn png_has_valid_chunks_and_the_rows() {
         }
         at += 12 + len;
     }
-    assert_eq!(kinds, ["IHDR", "IDAT", "IEND"]);
+    assert_eq!(kinds.first().map(String::as_str), Some("IHDR"));
+    assert_eq!(kinds.last().map(String::as_str), Some("IEND"));
     let raw = miniz_oxide::inflate::decompress_to_vec_zlib(&idat).unwrap();
-    for (y, row) in raw.chunks_exact(1 + width * 3).enumerate() {
-        assert_eq!(row[0], 0);
-        assert_eq!(&row[1..], &rgb8[y * width * 3..(y + 1) * width * 3]);
+    let stride = width * 3;
+    let mut previous = vec![0u8; stride];
+    for (y, row) in raw.chunks_exact(1 + stride).enumerate() {
+        let mut line = row[1..].to_vec();
+        for x in 0..stride {
+            let (a, b) = (if x >= 3 { line[x - 3] } else { 0 }, previous[x]);
+            let c = if x >= 3 { previous[x - 3] } else { 0 };
+            let paeth = {
+                let p = a as i16 + b as i16 - c as i16;
+                let (pa, pb, pc) = (
+                    (p - a as i16).abs(),
+                    (p - b as i16).abs(),
+                    (p - c as i16).abs(),
+                );
+                if pa <= pb && pa <= pc {
+                    a
+                } else if pb <= pc {
+                    b
+                } else {
+                    c
+                }
+            };
+            let predicted = match row[0] {
+                0 => 0,
+                1 => a,
+                2 => b,
+                3 => ((a as u16 + b as u16) / 2) as u8,
+                4 => paeth,
+                other => panic!("row {y}: filter type {other}"),
+            };
+            line[x] = line[x].wrapping_add(predicted);
+        }
+        assert_eq!(&line, &rgb8[y * stride..(y + 1) * stride], "row {y}");
+        previous = line;
     }
 }
 
