@@ -28,10 +28,23 @@ window.addEventListener("error", e => pageErrors.push(String(e.message)));
   if (flag("only")) document.body.classList.add("only");
 
   // 18 f32 per pixel: gpu rgb, reference rgb, truth rgb, truth's standard error rgb, envelope lo
-  // rgb, envelope hi rgb (NaN where no object is seen); one byte of verdict bits per pixel
-  const bytes = Uint8Array.from(atob(data.pixels), c => c.charCodeAt(0));
-  const values = new Float32Array(bytes.buffer);
-  const verdicts = Uint8Array.from(atob(data.verdicts), c => c.charCodeAt(0));
+  // rgb, envelope hi rgb (NaN where no object is seen); one byte of verdict bits per pixel. Each
+  // is base64 of zlib of byte planes (viewer.rs, `pack`): inflated by the browser, regrouped.
+  async function unpack(b64, width) {
+    const packed = Uint8Array.from(atob(b64), c => c.charCodeAt(0));
+    const stream = new Blob([packed]).stream().pipeThrough(new DecompressionStream("deflate"));
+    const planes = new Uint8Array(await new Response(stream).arrayBuffer());
+    const n = planes.length / width, out = new Uint8Array(planes.length);
+    for (let k = 0; k < width; k++) {
+      for (let i = 0; i < n; i++) out[width * i + k] = planes[k * n + i];
+    }
+    return out;
+  }
+  let values = null, verdicts = null;
+  const ready = Promise.all([unpack(data.pixels, 4), unpack(data.verdicts, 1)]).then(([p, v]) => {
+    values = new Float32Array(p.buffer);
+    verdicts = v;
+  }, e => pageErrors.push("pixels.js: " + e));
 
   const $ = id => document.getElementById(id);
   const stage = $("stage"), frame = $("frame"), left = $("layer-a"), right = $("layer-b");
@@ -103,6 +116,7 @@ window.addEventListener("error", e => pageErrors.push(String(e.message)));
   function readout(px, py) {
     const out = $("readout");
     if (px < 0 || py < 0 || px >= W || py >= H) { out.textContent = ""; return; }
+    if (!values) { out.textContent = "(the pixels' values are still loading)"; return; }
     const i = py * W + px;
     if (isNaN(values[18 * i])) { out.textContent = "(" + px + ", " + py + "): no object"; return; }
     const v = verdicts[i];
@@ -153,7 +167,8 @@ window.addEventListener("error", e => pageErrors.push(String(e.message)));
   // #selftest: after loading, whether every image decoded, and whether each mode sets the
   // layers differently; written into the page as JSON for a headless browser to read
   if (flag("selftest")) {
-    window.addEventListener("load", () => {
+    window.addEventListener("load", async () => {
+      await ready;
       const undecoded = [...document.images]
         .filter(i => i.getAttribute("src") && !(i.complete && i.naturalWidth > 0))
         .map(i => i.getAttribute("src"));
