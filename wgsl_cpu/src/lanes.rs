@@ -674,10 +674,17 @@ mod tests {
     #[test]
     fn every_instruction_set_bounds_a_chain_with_the_same_bits() {
         let n = 1027;
-        let cols: Vec<Vec<Envelope>> = (0..6).map(|k| columns(n, 0x51ED_270B + k).0).collect();
+        let mut cols: Vec<Vec<Envelope>> = (0..6).map(|k| columns(n, 0x51ED_270B + k).0).collect();
+        // and the same factors made ≥ 0, whose blocks take the kernels' path for factors of
+        // one sign
+        let magnitudes: Vec<Vec<Envelope>> = cols
+            .iter()
+            .map(|c| c.iter().map(|e| e.abs()).collect())
+            .collect();
+        cols.extend(magnitudes);
         let flags = [false, true, false, false, true, false];
-        for len in 2..=6 {
-            let factors: Vec<&[Envelope]> = cols[..len].iter().map(|c| &c[..]).collect();
+        for (len, from) in (2..=6).flat_map(|len| [(len, 0), (len, 6)]) {
+            let factors: Vec<&[Envelope]> = cols[from..from + len].iter().map(|c| &c[..]).collect();
             for inverse in [&[false; 6][..len], &flags[..len]] {
                 let portable = on(Isa::Portable, || {
                     Envelope::reassociated_product(&factors, inverse).unwrap()

@@ -352,8 +352,21 @@ fn product_chain(factors: &[&[Envelope]], inverse: &[bool], rho: f64, ops: f64) 
     let mut i = 0;
     while i < n {
         let (mut p0, mut p1, mut smallest, mut largest) = (one, one, one, one);
+        // Where every factor of the block is ≥ 0 (as most of a BRDF's are), a product's corners
+        // are its ends' products: p0 · l and p1 · h, the least and greatest magnitudes l and h.
+        // The same values as the corners' picks (a zero's sign aside, which the end makes +0).
+        let nonnegative_block = factors
+            .iter()
+            .all(|f| _mm256_movemask_pd(nonnegative(block4(f, i).0)) == 0b1111);
         for (f, &inv) in factors.iter().zip(inverse) {
             let (lo, hi) = block4(f, i);
+            if nonnegative_block && !inv {
+                let l = pick(lt(lo, tiny), zero, lo);
+                (p0, p1) = (mul_pd(p0, l), mul_pd(p1, hi));
+                smallest = mul_pd(smallest, least(l, one));
+                largest = mul_pd(largest, greatest(hi, one));
+                continue;
+            }
             let (l, h, near, far) = factor(lo, hi);
             if inv {
                 let q = div_pd(largest, least(near, one));
