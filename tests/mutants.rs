@@ -325,6 +325,18 @@ fn an_energy_compensation_without_fresnels_bias_fails() {
     assert_incorrect(&s, "energy_compensation from DFG1 alone");
 }
 
+/// Frostbite's listing writes the exponent as exp2(−16α − 1): −15 is a different fit.
+#[test]
+fn a_specular_occlusion_with_another_exponent_fails() {
+    let s = run_mutant(
+        "occlusion.wgsl",
+        "exp2(-16.0 * a - 1.0)",
+        "exp2(-15.0 * a - 1.0)",
+        "specular_occlusion",
+    );
+    assert_incorrect(&s, "specular_occlusion with exp2(−15α − 1)");
+}
+
 // ---- the checks measured by their mutants (harness::mutate), on the shipped library and a
 // user's shader
 

@@ -151,3 +151,34 @@ fn the_published_conductor_fresnel_errors_are_the_codes() {
     }
     compare("conductor-fresnel", &table, 0);
 }
+
+/// Lagarde & de Rousiers' specular occlusion fit against the share of the GGX lobe that a cone
+/// of visibility keeps (cpu_ref::truth::occlusion): for each lobe width α and visible fraction ao,
+/// the largest |fit − truth| over ⟨n·v⟩ = 0.05, 0.10, ..., 1, with the largest error estimate of
+/// the truth's quadratures beside it.
+#[test]
+#[allow(non_snake_case)]
+fn the_published_specular_occlusion_errors_are_the_codes() {
+    use cpu_ref::occlusion::specular_occlusion;
+    use cpu_ref::truth::occlusion::specular_occlusion_cone;
+    let aos = [0.2, 0.5, 0.8];
+    let mut table = String::from(
+        "| α | max. error, ao = 0.2 | ao = 0.5 | ao = 0.8 | truth's error |\n| --- | --- | --- | --- | --- |\n",
+    );
+    for a in [0.01, 0.1, 0.3, 0.6, 1.0] {
+        let (mut worst, mut truth_error) = ([0f64; 3], 0f64);
+        for (k, &ao) in aos.iter().enumerate() {
+            for i in 1..=20 {
+                let NoV = i as f64 / 20.0;
+                let truth = specular_occlusion_cone(NoV, ao, a, 64);
+                worst[k] = worst[k].max((specular_occlusion(NoV, ao, a) - truth.value).abs());
+                truth_error = truth_error.max(truth.error);
+            }
+        }
+        table.push_str(&format!(
+            "| {a} | {:.3} | {:.3} | {:.3} | {truth_error:.1e} |\n",
+            worst[0], worst[1], worst[2]
+        ));
+    }
+    compare("specular-occlusion", &table, 0);
+}

@@ -10,6 +10,7 @@ pub mod clear_coat;
 pub mod ibl;
 pub mod ibl_bake;
 pub mod ltc;
+pub mod occlusion;
 pub mod punctual;
 pub mod sampling;
 pub mod sheen;

@@ -5,5 +5,6 @@ pub mod albedo;
 pub mod environment;
 pub mod fresnel;
 pub mod lights;
+pub mod occlusion;
 pub mod quadrature;
 pub mod sampling;

@@ -13,6 +13,7 @@ mod ibl;
 mod ibl_bake;
 mod light_args;
 mod ltc;
+mod occlusion;
 mod punctual;
 mod sheen;
 
@@ -36,6 +37,7 @@ pub fn registry() -> Vec<Kernel> {
         area_sampling::area_sampling_kernels(),
         ibl::ibl_kernels(),
         ibl_bake::ibl_bake_kernels(),
+        occlusion::occlusion_kernels(),
     ]
     .concat()
 }

@@ -33,6 +33,10 @@ pub const SHIPPED: &[(&str, &str)] = &[
         include_str!("../../../shaders/clear_coat.wgsl"),
     ),
     (
+        "shaders/occlusion.wgsl",
+        include_str!("../../../shaders/occlusion.wgsl"),
+    ),
+    (
         "shaders/punctual.wgsl",
         include_str!("../../../shaders/punctual.wgsl"),
     ),
