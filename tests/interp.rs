@@ -6,9 +6,7 @@ use harness::shader::{Program, Source};
 use wgsl_cpu::{Envelope, Interval};
 
 fn program(src: &str) -> Program {
-    let mut s = Source::new();
-    s.push("test.wgsl", src);
-    Program::compile(s).unwrap()
+    Program::compile(Source::one("test.wgsl", src)).unwrap()
 }
 
 #[test]

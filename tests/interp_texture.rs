@@ -44,9 +44,7 @@ fn texel_directions(width: usize) -> Vec<[f32; 3]> {
 }
 
 fn program(src: &str) -> Program {
-    let mut s = Source::new();
-    s.push("fetch.wgsl", src);
-    Program::compile(s).unwrap()
+    Program::compile(Source::one("fetch.wgsl", src)).unwrap()
 }
 
 #[test]

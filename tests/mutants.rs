@@ -380,8 +380,7 @@ fn a_mutant_in_a_branch_no_case_reaches_survives_where_it_is() {
                     let a2 = a * a;\n    \
                     let f = (NoH * a2 - NoH) * NoH + 1.0;\n    \
                     return a2 / (PI * f * f);\n}\n";
-    let mut source = harness::shader::Source::new();
-    source.push("user.wgsl", text);
+    let source = harness::shader::Source::one("user.wgsl", text);
     let program = harness::shader::Program::compile(source).unwrap();
     let s = mutation_score(&program, "D_GGX");
     let survivors: Vec<_> = s

@@ -54,7 +54,8 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Image, Fault> {
         return Err(Fault::Unsupported("tiled DWA".into()));
     }
     let (width, height) = (header.layer_size.0, header.layer_size.1);
-    let n = checked_size(width, height)?;
+    // every header's size was checked above
+    let n = width * height;
     let channels = &header.channels.list;
     let find = |name: &str| channels.iter().position(|c| c.name.eq(name));
     // Where each image component comes from: R, G, B, or a lone luminance Y for all three.

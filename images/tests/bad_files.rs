@@ -37,6 +37,17 @@ fn error_of(name: &str, bytes: &[u8]) -> String {
     }
 }
 
+/// Where a scanline file's offset table of `entries` chunks starts: it sits right before the
+/// first chunk, which its first entry names, so the position whose u64 points 8 · `entries`
+/// bytes past itself.
+fn offset_table(bytes: &[u8], entries: u64) -> usize {
+    (0..bytes.len() - 8)
+        .find(|&at| {
+            u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap()) == at as u64 + 8 * entries
+        })
+        .expect("offset table")
+}
+
 #[test]
 fn zero_size_file() {
     let message = error_of("empty.exr", &[]);
@@ -72,11 +83,8 @@ fn exr_cut_inside_a_chunk() {
 #[test]
 fn exr_offset_into_the_header() {
     let mut bytes = fixture_bytes("courtyard_zip.exr");
-    // The 3-entry offset table sits right before the first chunk, which its first entry
-    // names: find the position whose u64 points 24 bytes past itself.
-    let table = (0..bytes.len() - 8)
-        .find(|&at| u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap()) == at as u64 + 24)
-        .expect("offset table");
+    // 40 lines in 16-line ZIP chunks: a 3-entry offset table
+    let table = offset_table(&bytes, 3);
     bytes[table + 8..table + 16].copy_from_slice(&8u64.to_le_bytes());
     let message = error_of("bad_offset.exr", &bytes);
     assert!(
@@ -107,9 +115,7 @@ fn exr_absurd_data_window() {
 fn a_dwa_chunk_asking_for_terabytes_is_refused() {
     let mut bytes = fixture_bytes("sunset_dwab.exr");
     // the first chunk's data follows the one-entry offset table and its 8-byte (y, size)
-    let table = (0..bytes.len() - 8)
-        .find(|&at| u64::from_le_bytes(bytes[at..at + 8].try_into().unwrap()) == at as u64 + 8)
-        .expect("offset table");
+    let table = offset_table(&bytes, 1);
     let counts = table + 8 + 8;
     bytes[counts + 9 * 8..counts + 10 * 8].copy_from_slice(&(1u64 << 40).to_le_bytes());
     let message = error_of("dc_bomb.exr", &bytes);

@@ -458,8 +458,7 @@ fn a_scene_composes_only_the_functions_its_lights_need() {
     assert!(
         !with_point.module.contains("scene_cosine") && !with_point.module.contains("scene_cone")
     );
-    let mut alone = Source::new();
-    alone.push("scene.wgsl", &with_point.module);
+    let alone = Source::one("scene.wgsl", &with_point.module);
     let program = harness::shader::Program::compile(alone).unwrap();
     assert!(program.function("shade_scene").is_some());
     // presence: a sphere light adds exactly its kernels and what they call (area.wgsl's sphere

@@ -264,7 +264,8 @@ fn cpu_chunk(
     let Some((distinct, of_row)) = distinct_rows(a, stride, m) else {
         return cpu_rows(program, reflected, kernel, a, m, resources);
     };
-    let d = distinct.len() / stride.max(1);
+    // distinct_rows finds rows only where they have values: stride > 0
+    let d = distinct.len() / stride;
     let once = cpu_rows(program, reflected, kernel, &distinct, d, resources)?;
     let w = reflected.out_stride();
     Ok(CpuResults {

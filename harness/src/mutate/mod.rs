@@ -323,9 +323,7 @@ mod tests {
     use super::*;
 
     fn program(text: &str) -> Program {
-        let mut s = Source::new();
-        s.push("t.wgsl", text);
-        Program::compile(s).unwrap()
+        Program::compile(Source::one("t.wgsl", text)).unwrap()
     }
 
     #[test]

@@ -64,11 +64,9 @@ pub fn pixels_js(scene: &Scene, r: &SceneRender) -> String {
 /// bytes repeat, which the planes put side by side. The scenes' pixels.js are a half to a
 /// sixth of their size as plain base64 f32 (furnace 6.4 MB to 1.0, skybox 7.2 to 3.7).
 pub fn pack(bytes: &[u8], width: usize) -> Vec<u8> {
-    let n = bytes.len() / width;
     let planes: Vec<u8> = (0..width)
         .flat_map(|k| bytes.chunks_exact(width).map(move |v| v[k]))
         .collect();
-    debug_assert_eq!(planes.len(), n * width);
     miniz_oxide::deflate::compress_to_vec_zlib(&planes, 6)
 }
 

@@ -88,6 +88,12 @@ impl Source {
         }
         self.segments.push((file.into(), start, self.text.len()));
     }
+    /// One file's text, named `file` in errors.
+    pub fn one(file: impl Into<PathBuf>, text: &str) -> Self {
+        let mut s = Source::new();
+        s.push(file, text);
+        s
+    }
     /// The shipped library: every file of shaders/, in dependency order.
     pub fn shipped() -> Self {
         let mut s = Source::new();
